@@ -1,0 +1,1 @@
+"""Pure geometry: the four-arc cam, tooth layout, tooth forms, kinematics, a whole design."""

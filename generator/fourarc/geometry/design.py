@@ -1,0 +1,222 @@
+"""A whole design: every number of the paper's sections 2-3 from validated inputs.
+
+This is the one place that maps schema names onto the pure geometry
+functions; everything above it (parts, emitters, simulation, CLI) reads a
+:class:`Design`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
+from ..params.schema import Inputs, ParamError
+from . import cam as cam_mod
+from . import kinematics as kin
+from . import teeth as teeth_mod
+from .cam import FourArcCam
+
+
+@dataclass(frozen=True)
+class Design:
+    """Inputs plus derived geometry. Lengths in mm."""
+
+    inputs: Inputs
+
+    # -- cam (eqs 1-11) -------------------------------------------------------
+    @cached_property
+    def cam(self) -> FourArcCam:
+        p = self.inputs
+        return cam_mod.four_arc_cam(p["df"], p["zc"], p["zf"], p["lambda"])
+
+    @property
+    def delta(self) -> float:
+        p = self.inputs
+        return cam_mod.deformation(p["df"], p["zc"], p["zf"], p["lambda"])
+
+    @cached_property
+    def Zt_Z1(self) -> tuple[float, float]:
+        return cam_mod.equivalent_teeth(self.inputs["zf"], self.cam)
+
+    @property
+    def Zt(self) -> float:
+        return self.Zt_Z1[0]
+
+    @property
+    def mt(self) -> float:
+        return cam_mod.equivalent_module(self.cam, self.Zt, self.inputs["h"])
+
+    @property
+    def Rc(self) -> float:
+        """Circular-spline pitch radius with module mt and Zc teeth (section 3.1, third step)."""
+        return 0.5 * self.mt * self.inputs["zc"]
+
+    # -- teeth ----------------------------------------------------------------
+    def _spec(self, z: float, pitch_radius: float, side: str) -> teeth_mod.SplineTeeth:
+        p = self.inputs
+        return teeth_mod.SplineTeeth(
+            tooth=p["tooth"], z=z, module=self.mt, pitch_radius=pitch_radius,
+            addendum=p.get_or(f"addendum_{side}", "addendum"),
+            dedendum=p.get_or(f"dedendum_{side}", "dedendum"),
+            shift=p[f"shift_{side}"], pressure_angle_deg=p["pressure_angle"],
+            rolling_radius=p["rolling_radius"])
+
+    @cached_property
+    def flex_spec(self) -> teeth_mod.SplineTeeth:
+        """Flex equivalent gear: Zt teeth, module mt, pitch radius R0 + h (eq 19)."""
+        return self._spec(self.Zt, self.cam.R0 + self.inputs["h"], "flex")
+
+    @cached_property
+    def circular_spec(self) -> teeth_mod.SplineTeeth:
+        return self._spec(float(self.inputs["zc"]), self.Rc, "circular")
+
+    @cached_property
+    def flex_tooth(self) -> teeth_mod.ToothForm:
+        return teeth_mod.external_tooth(self.flex_spec)
+
+    @cached_property
+    def circular_space(self) -> teeth_mod.ToothForm:
+        return teeth_mod.internal_space(self.circular_spec)
+
+    @property
+    def flex_root_offset(self) -> float:
+        """Tooth root above the neutral line: h - (hf - x) mt."""
+        return self.flex_tooth.low_radius - self.cam.R0
+
+    @property
+    def root_margin(self) -> float:
+        """Root above the wall's outer face (root offset - wall/2); negative = root in the wall."""
+        return self.flex_root_offset - 0.5 * self.inputs["wall"]
+
+    def check_buildable(self) -> None:
+        """Raise for what a design report only warns about but a part cannot have."""
+        if self.root_margin < 0.0:
+            raise ParamError("h", self._root_message())
+        self.flex_tooth, self.circular_space  # noqa: B018 - raises on impossible teeth
+
+    def _root_message(self) -> str:
+        p = self.inputs
+        m = self.mt
+        ded = p.get_or("dedendum_flex", "dedendum")
+        x = p["shift_flex"] if p["tooth"] == "involute" else 0.0
+        h_min = 0.5 * p["wall"] + (ded - x) * m
+        ded_max = (p["h"] - 0.5 * p["wall"]) / m + x
+        return (f"the flex tooth root lies {-self.root_margin:.3f} mm inside the wall; use "
+                f"h >= {h_min:.3f} mm or a flex dedendum <= {ded_max:.3f} modules")
+
+    # -- report ---------------------------------------------------------------
+    def results(self) -> dict[str, Any]:
+        """Every derived number, keyed as in the README's results table."""
+        p = self.inputs
+        cam, zc, zf = self.cam, p["zc"], p["zf"]
+        Zt, Z1 = self.Zt_Z1
+        kp = kin.kinematic_pitch(cam, zc, Zt)
+        sin_len = cam_mod.sinusoid_perimeter(p["df"], self.delta)
+        radial_diff, radial_at = cam_mod.max_radial_difference(cam, p["df"], self.delta)
+        strain = kin.bending_strain(cam, p["wall"], p["material"])
+        eq24 = kin.eq24_eccentricity(self.mt, zc, Zt)
+        out: dict[str, Any] = {
+            "i": cam_mod.ratio_i(zc, zf),
+            "delta": self.delta,
+            "E": cam.E,
+            "R0": cam.R0,
+            "R1": cam.R1,
+            "R": cam.R,
+            "long_axis_radius": cam.long_radius,
+            "short_axis_radius": cam.short_radius,
+            "Zt": Zt,
+            "Z1": Z1,
+            "Zt_eq18_rounded": cam_mod.equivalent_teeth_eq18_rounded(zf, zc, p["lambda"]),
+            "mt": self.mt,
+            "Rc": self.Rc,
+            "ratio": kin.reduction_ratio(zc, zf),
+            "perimeter": cam.perimeter,
+            "sinusoid_perimeter": sin_len,
+            "sinusoid_equivalent_diameter": sin_len / math.pi,
+            "cam_max_radial_difference": radial_diff,
+            "cam_max_radial_difference_at_deg": math.degrees(radial_at),
+            "pitch_radius_flex_kinematic": kp.r_t,
+            "pitch_radius_circular_kinematic": kp.r_c,
+            "module_kinematic": kp.module,
+            "eq24_E": eq24,
+            "eq24_mismatch": eq24 - cam.E,
+            "lambda_consistent": kin.lambda_consistent(p["df"], zc, zf, p["h"]),
+            "h_consistent": kin.h_consistent(cam, zc, Zt),
+            "strain_arc_AB": strain.arc_AB,
+            "strain_arc_BC": strain.arc_BC,
+            "strain_max": strain.max,
+            "strain_limit": strain.limit,
+        }
+        out.update(self._tooth_results())
+        return out
+
+    def _tooth_results(self) -> dict[str, Any]:
+        p = self.inputs
+        out: dict[str, Any] = {
+            "flex_pitch_radius": self.flex_spec.pitch_radius,
+            "flex_root_offset": self.flex_root_offset,
+            "flex_tip_offset": self.flex_spec.pitch_radius
+            + (self.flex_spec.addendum + (self.flex_spec.shift if p["tooth"] == "involute" else 0.0))
+            * self.mt - self.cam.R0,
+            "root_margin": self.root_margin,
+        }
+        if p["tooth"] == "involute":
+            alpha = math.radians(p["pressure_angle"])
+            out["undercut_min_teeth"] = teeth_mod.undercut_min_teeth(
+                self.flex_spec.addendum, self.flex_spec.shift, p["pressure_angle"])
+            out["undercut"] = bool(self.Zt < out["undercut_min_teeth"])
+            # Eq (21) for an internal pair, difference form (x2 - x1)/(z2 - z1); the
+            # paper prints the external sum form. Then eq (22) gives the centre distance.
+            zc = p["zc"]
+            inv_b = 2.0 * math.tan(alpha) * (p["shift_circular"] - p["shift_flex"]) / (zc - self.Zt) \
+                + float(teeth_mod.involute_function(alpha))
+            alpha_b = _inverse_involute(inv_b)
+            out["engagement_pressure_angle_deg"] = math.degrees(alpha_b)
+            out["eq22_E"] = 0.5 * (zc - self.Zt) * self.mt * math.cos(alpha) / math.cos(alpha_b)
+            # The other way round: the engagement angle eq (22) needs for the cam's E,
+            # and the shift difference x2 - x1 eq (21) then needs (NaN: no such angle).
+            cos_w = 0.5 * (zc - self.Zt) * self.mt * math.cos(alpha) / self.cam.E
+            if cos_w <= 1.0:
+                alpha_w = math.acos(cos_w)
+                out["pressure_angle_for_E_deg"] = math.degrees(alpha_w)
+                out["shift_difference_for_E"] = (
+                    (float(teeth_mod.involute_function(alpha_w)) - float(teeth_mod.involute_function(alpha)))
+                    * (zc - self.Zt) / (2.0 * math.tan(alpha)))
+            else:
+                out["pressure_angle_for_E_deg"] = math.nan
+                out["shift_difference_for_E"] = math.nan
+        return out
+
+    def warnings(self) -> list[str]:
+        """Design concerns that do not stop a report."""
+        p = self.inputs
+        r = self.results()
+        out: list[str] = []
+        if not 0.98 <= p["lambda"] <= 1.02:
+            out.append(f"lambda: {p['lambda']:g} is outside the paper's range 0.98-1.02")
+        if r["h_consistent"] < -1e-9:
+            out.append(f"h: the kinematically consistent offset h_consistent = {r['h_consistent']:.4f} mm "
+                       "is negative (impossible) for this lambda; eq (24) cannot hold")
+        if self.root_margin < 0.0:
+            out.append(f"h: {self._root_message()} (an error when building parts)")
+        if r["strain_max"] > r["strain_limit"]:
+            out.append(f"wall: bending strain {100 * r['strain_max']:.2f} % exceeds the "
+                       f"{p['material']} limit {100 * r['strain_limit']:.2f} %")
+        if r.get("undercut"):
+            out.append(f"addendum: the flex teeth (Zt = {self.Zt:.2f}) are undercut "
+                       f"(fewer than {r['undercut_min_teeth']:.1f})")
+        return out
+
+
+def _inverse_involute(value: float) -> float:
+    """alpha with tan(alpha) - alpha = value, by Newton's method (value >= 0)."""
+    alpha = max(1e-6, (3.0 * max(value, 0.0)) ** (1.0 / 3.0))
+    for _ in range(50):
+        f = math.tan(alpha) - alpha - value
+        alpha -= f / math.tan(alpha) ** 2
+        alpha = max(alpha, 1e-9)
+        if abs(f) < 1e-15:
+            break
+    return alpha

@@ -1,0 +1,1 @@
+"""Parameters: the schema (single source of truth) and config reading."""

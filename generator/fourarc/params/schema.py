@@ -1,0 +1,219 @@
+"""The one parameter schema of fourarc.
+
+Every design parameter is declared once, here: its name, type, default,
+allowed range, unit, Customizer tab and one-line doc. The TOML configs, the
+CLI flags, the JSON ``inputs``, the OpenSCAD Customizer variables and the
+README's parameter table are all generated from :data:`PARAMS`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+
+class ParamError(ValueError):
+    """An invalid input; ``param`` names the parameter (or ``config``)."""
+
+    def __init__(self, param: str, reason: str) -> None:
+        super().__init__(f"{param}: {reason}")
+        self.param = param
+        self.reason = reason
+
+
+@dataclass(frozen=True)
+class Param:
+    """One design parameter.
+
+    ``kind`` is ``"int"``, ``"float"``, ``"choice"`` or ``"text"``.
+    ``optional`` parameters may be unset (``None``); the Customizer shows
+    them as ``unset_scad`` (for instance -1 meaning "same as ...").
+    """
+
+    name: str
+    kind: str
+    default: Any
+    doc: str
+    group: str
+    unit: str = ""
+    min: float | None = None
+    max: float | None = None
+    step: float | None = None
+    choices: tuple[str, ...] = ()
+    optional: bool = False
+    unset_scad: float | None = None
+    max_length: int = 80
+
+
+PARAMS: tuple[Param, ...] = (
+    # -- teeth ------------------------------------------------------------
+    Param("zc", "int", 82, "teeth of the circular spline Zc", "Teeth", min=20, max=400, step=1),
+    Param("zf", "int", 80, "teeth of the flex spline Zf (Zc - Zf = 2 or 4, eq 2)", "Teeth",
+          min=18, max=400, step=1),
+    Param("tooth", "choice", "involute", "tooth form of both splines", "Teeth",
+          choices=("involute", "cycloid")),
+    Param("pressure_angle", "float", 20.0, "tool pressure angle alpha_c (involute, eq 21)", "Teeth",
+          unit="deg", min=10.0, max=45.0, step=0.5),
+    Param("addendum", "float", 0.6, "addendum of both splines, in modules", "Teeth",
+          min=0.05, max=1.5, step=0.05),
+    Param("dedendum", "float", 0.75, "dedendum of both splines, in modules", "Teeth",
+          min=0.05, max=2.0, step=0.05),
+    Param("addendum_flex", "float", None, "flex-spline addendum, in modules (unset: addendum)",
+          "Teeth", min=0.05, max=1.5, step=0.05, optional=True, unset_scad=-1),
+    Param("dedendum_flex", "float", None, "flex-spline dedendum, in modules (unset: dedendum)",
+          "Teeth", min=0.05, max=2.0, step=0.05, optional=True, unset_scad=-1),
+    Param("addendum_circular", "float", None,
+          "circular-spline addendum, in modules (unset: addendum)", "Teeth",
+          min=0.05, max=1.5, step=0.05, optional=True, unset_scad=-1),
+    Param("dedendum_circular", "float", None,
+          "circular-spline dedendum, in modules (unset: dedendum)", "Teeth",
+          min=0.05, max=2.0, step=0.05, optional=True, unset_scad=-1),
+    Param("shift_flex", "float", 0.0, "profile shift coefficient x1 of the flex spline (involute)",
+          "Teeth", min=-1.0, max=1.0, step=0.01),
+    Param("shift_circular", "float", 0.0,
+          "profile shift coefficient x2 of the circular spline, positive outward (involute)",
+          "Teeth", min=-1.0, max=1.0, step=0.01),
+    Param("rolling_radius", "float", 0.5, "rolling-circle radius of cycloid teeth, in modules",
+          "Teeth", min=0.1, max=2.0, step=0.05),
+    # -- kinematics ---------------------------------------------------------
+    Param("lambda", "float", 1.0, "deviation coefficient lambda (eq 3; the paper uses 0.98-1.02)",
+          "Cam", min=0.9, max=1.1, step=0.001),
+    Param("df", "float", 90.0, "neutral-line diameter of the undeformed flex spline", "Cam",
+          unit="mm", min=10.0, max=1000.0, step=0.1),
+    Param("h", "float", 1.5, "offset from the neutral line to the flex pitch line (eq 19)", "Cam",
+          unit="mm", min=0.0, max=20.0, step=0.05),
+    # -- print --------------------------------------------------------------
+    Param("wall", "float", 1.0, "flex-spline wall thickness under the teeth (neutral line mid-wall)",
+          "Print", unit="mm", min=0.3, max=10.0, step=0.05),
+    Param("clearance", "float", 0.15, "print clearance of fits and tooth flanks", "Print",
+          unit="mm", min=0.0, max=1.0, step=0.01),
+    Param("material", "choice", "petg", "flex-spline material, for the bending-strain check", "Print",
+          choices=("petg", "pla", "nylon", "tpu")),
+    Param("title", "text", "", "free text shown in file headers", "Print", max_length=80),
+)
+
+BY_NAME: Mapping[str, Param] = MappingProxyType({p.name: p for p in PARAMS})
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """A complete, validated set of parameter values, keyed by schema name."""
+
+    values: Mapping[str, Any] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> Any:
+        return self.values[name]
+
+    def get_or(self, name: str, fallback: str) -> Any:
+        """Value of optional ``name``, or of ``fallback`` when it is unset."""
+        value = self.values[name]
+        return self.values[fallback] if value is None else value
+
+    def as_dict(self) -> dict[str, Any]:
+        return {p.name: self.values[p.name] for p in PARAMS}
+
+
+def defaults() -> dict[str, Any]:
+    """The schema's defaults, by name."""
+    return {p.name: p.default for p in PARAMS}
+
+
+def nearest_name(name: str) -> str | None:
+    import difflib
+
+    found = difflib.get_close_matches(name, list(BY_NAME), n=1, cutoff=0.5)
+    return found[0] if found else None
+
+
+def unknown_key_error(name: str, where: str) -> ParamError:
+    hint = nearest_name(name)
+    tail = f"; did you mean '{hint}'?" if hint else ""
+    shown = name if len(name) <= 40 else name[:40] + "..."
+    return ParamError(shown, f"unknown parameter in {where}{tail}")
+
+
+def parse_text(param: Param, text: str) -> Any:
+    """Convert a command-line string to the parameter's type."""
+    if param.optional and text.strip().lower() in ("", "none", "unset"):
+        return None
+    if param.kind == "int":
+        try:
+            return int(text.strip())
+        except ValueError:
+            raise ParamError(param.name, f"expected a whole number, got {text!r:.40}") from None
+    if param.kind == "float":
+        try:
+            return float(text.strip())
+        except ValueError:
+            raise ParamError(param.name, f"expected a number, got {text!r:.40}") from None
+    return text
+
+
+def check_value(param: Param, value: Any) -> Any:
+    """Type- and range-check one value; returns it normalised (int -> float etc.)."""
+    name = param.name
+    if value is None:
+        if param.optional:
+            return None
+        raise ParamError(name, "must be set")
+    if param.kind in ("int", "float"):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParamError(name, f"expected a number, got {type(value).__name__}")
+        if param.kind == "int":
+            if isinstance(value, float):
+                if not math.isfinite(value) or value != int(value):
+                    raise ParamError(name, f"expected a whole number, got {value!r}")
+                value = int(value)
+        else:
+            value = float(value)
+            if not math.isfinite(value):
+                raise ParamError(name, f"must be finite, got {value!r}")
+        if param.min is not None and value < param.min:
+            raise ParamError(name, f"{value:g} is below the minimum {param.min:g}{param.unit and ' ' + param.unit}")
+        if param.max is not None and value > param.max:
+            raise ParamError(name, f"{value:g} is above the maximum {param.max:g}{param.unit and ' ' + param.unit}")
+        return value
+    if not isinstance(value, str):
+        raise ParamError(name, f"expected text, got {type(value).__name__}")
+    if param.kind == "choice":
+        if value not in param.choices:
+            raise ParamError(name, f"{value!r:.40} is not one of {', '.join(param.choices)}")
+        return value
+    if len(value) > param.max_length:
+        raise ParamError(name, f"longer than {param.max_length} characters")
+    if any(ord(c) < 32 or ord(c) == 127 for c in value):
+        raise ParamError(name, "control characters (such as newlines) are not allowed")
+    return value
+
+
+def check_rules(values: Mapping[str, Any]) -> None:
+    """Rules that tie parameters together (eqs 2-3 and the two-lobe cam)."""
+    zc, zf, lam = values["zc"], values["zf"], values["lambda"]
+    if zc <= zf:
+        raise ParamError("zc", f"must exceed zf ({zc} <= {zf})")
+    diff = zc - zf
+    if diff % 2:
+        raise ParamError("zc", f"zc - zf = {diff} must be a positive multiple of 2 (two-lobe wave generator)")
+    if lam * zc / zf <= 1.0:
+        raise ParamError("lambda", f"lambda * zc / zf = {lam * zc / zf:.6g} must exceed 1 "
+                         "(no radial deformation otherwise, eq 3)")
+    delta = values["df"] * (lam * zc / zf - 1.0)
+    R0 = (values["df"] - (1.0 + math.sqrt(2.0)) * delta) / 2.0
+    if R0 <= 0.1 * values["df"] / 2.0:
+        raise ParamError("lambda", f"the deformation delta = {delta:.4g} mm is too large for df "
+                         f"(arc radius R0 = {R0:.4g} mm, eq 9)")
+
+
+def validate(values: Mapping[str, Any]) -> Inputs:
+    """Check a full mapping of values (unknown keys, types, ranges, rules)."""
+    for name in values:
+        if name not in BY_NAME:
+            raise unknown_key_error(name, "inputs")
+    merged = defaults()
+    merged.update(values)
+    checked = {p.name: check_value(p, merged[p.name]) for p in PARAMS}
+    check_rules(checked)
+    return Inputs(MappingProxyType(checked))
