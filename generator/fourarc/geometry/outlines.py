@@ -1,0 +1,74 @@
+"""Tooth outlines of a design as point lists: the flex band, undeformed or on the cam,
+and the circular spline's toothed bore. Pure functions of a :class:`Design`.
+
+The printed flex spline is the undeformed circle of radius df/2 with Zf
+teeth; each tooth carries, in its local frame on the neutral line, the shape
+designed on the equivalent gear (Zt teeth, module mt, pitch R0 + h).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+
+from . import cam as cam_mod
+from . import teeth as teeth_mod
+from .design import Design
+
+
+def flex_tooth_local(design: Design) -> NDArray:
+    """One flex tooth in its local (tangent u, normal v) frame, mm; v = 0 on the neutral line."""
+    return teeth_mod.to_local(design.flex_tooth, design.cam.R0)
+
+
+def flex_outline(design: Design) -> NDArray:
+    """Closed outline of the printed (undeformed) flex band, counter-clockwise, mm.
+
+    Tooth k sits at angle 2 pi k / Zf on the circle of radius df/2, tooth 0 on +x.
+    """
+    zf, R = design.inputs["zf"], design.cam.R
+    theta = 2.0 * math.pi * np.arange(zf) / zf
+    normals = np.stack([np.cos(theta), np.sin(theta)], axis=-1)
+    teeth = teeth_mod.place(flex_tooth_local(design), R * normals, normals)
+    return teeth_mod.drop_repeats(teeth_mod.join_teeth(teeth))
+
+
+def flex_teeth_on_cam(design: Design, wg_angle: float) -> NDArray:
+    """Every flex tooth placed on the four-arc line at wave-generator angle phi (rad).
+
+    Wave-generator frame; shape (Zf, n, 2). Tooth k at arc length s_k (eqs 12-20),
+    aligned with the local normal; the flex spline turns by psi = -phi Zc/Zf.
+    """
+    p = design.inputs
+    psi = cam_mod.flex_rotation(wg_angle, p["zc"], p["zf"])
+    s = cam_mod.tooth_arc_lengths(design.cam, p["zf"], psi)
+    points, normals, _ = cam_mod.neutral_frame(design.cam, s)
+    return teeth_mod.place(flex_tooth_local(design), points, normals)
+
+
+def circular_outline(design: Design) -> NDArray:
+    """Closed outline of the circular spline's toothed bore (nominal), counter-clockwise, mm.
+
+    Space 0 is centred on +x; the ring's material lies outside this curve.
+    """
+    space = design.circular_space
+    ring = teeth_mod.gear_outline(space.rho, space.ang, design.inputs["zc"])
+    return teeth_mod.drop_repeats(ring)
+
+
+def offset_outline(points: NDArray, distance: float, quad_segs: int = 4) -> NDArray:
+    """The closed outline grown (distance > 0) or shrunk by ``distance`` mm, round joins.
+
+    Used for print clearance: the flex band shrinks and the circular bore grows
+    by half the clearance each, so flanks part by ``clearance`` in total.
+    """
+    if distance == 0.0:
+        return points
+    grown = shapely.Polygon(points).buffer(distance, quad_segs=quad_segs, join_style="round")
+    if grown.geom_type != "Polygon":
+        grown = max(grown.geoms, key=lambda g: g.area)
+    coords = np.asarray(shapely.geometry.polygon.orient(grown, 1.0).exterior.coords)[:-1]
+    return teeth_mod.drop_repeats(coords)
