@@ -1,5 +1,7 @@
 """The ``fourarc`` command line: it parses, calls, and prints; nothing else.
 
+Each subcommand lives in its own module here and registers itself.
+
 Exit status: 0 success, 1 environment fault (OpenSCAD missing or failing,
 unwritable output), 2 invalid input (one line on stderr naming the parameter).
 """
@@ -7,12 +9,16 @@ unwritable output), 2 invalid input (one line on stderr naming the parameter).
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
-from .params.config import design_name, parse_sets, resolve
-from .params.schema import PARAMS, ParamError, parse_text
+from ..params.config import design_name, parse_sets, resolve
+from ..params.schema import PARAMS, Inputs, ParamError, parse_text
+
+#: One module per subcommand under ``fourarc.cli``, each with ``register(subparsers)``.
+COMMANDS = ("design", "params")
 
 
 class UsageError(Exception):
@@ -28,7 +34,8 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _add_design_options(parser: argparse.ArgumentParser) -> None:
+def add_design_options(parser: argparse.ArgumentParser) -> None:
+    """--config, --set and one flag per schema parameter."""
     parser.add_argument("--config", metavar="FILE.toml", help="design file (default: the default design)")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="override one parameter; repeatable")
@@ -41,7 +48,8 @@ def _add_design_options(parser: argparse.ArgumentParser) -> None:
                            help=f"{p.doc}" + (f" [{p.unit}]" if p.unit else ""))
 
 
-def _inputs(args: argparse.Namespace):
+def inputs_from(args: argparse.Namespace) -> tuple[Inputs, str]:
+    """Validated inputs and the design's name from parsed design options."""
     overrides: dict[str, Any] = {}
     for p in PARAMS:
         text = getattr(args, f"param_{p.name}")
@@ -51,33 +59,11 @@ def _inputs(args: argparse.Namespace):
     return resolve(args.config, overrides), design_name(args.config)
 
 
-def _cmd_design(args: argparse.Namespace) -> int:
-    from .emit.report import design_object, text_report, to_json
-    from .geometry.design import Design
-
-    inputs, name = _inputs(args)
-    design = Design(inputs)
-    design.flex_tooth, design.circular_space  # noqa: B018 - impossible teeth are input errors
-    sys.stdout.write(to_json(design_object(design)) if args.json else text_report(design, name))
-    return 0
-
-
-def _cmd_params(args: argparse.Namespace) -> int:
-    from .emit.tables import params_markdown
-
-    sys.stdout.write(params_markdown())
-    return 0
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="fourarc", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    design = sub.add_parser("design", help="compute and report a design (paper sections 2-3)")
-    _add_design_options(design)
-    design.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    design.set_defaults(run=_cmd_design)
-    params = sub.add_parser("params", help="print the parameter table (Markdown)")
-    params.set_defaults(run=_cmd_params)
+    for name in COMMANDS:
+        importlib.import_module(f"{__name__}.{name}").register(sub)
     return parser
 
 
@@ -96,6 +82,3 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("fourarc: interrupted", file=sys.stderr)
         return 130
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())
