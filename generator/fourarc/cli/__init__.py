@@ -18,7 +18,7 @@ from ..params.config import design_name, parse_sets, resolve
 from ..params.schema import PARAMS, Inputs, ParamError, parse_text
 
 #: One module per subcommand under ``fourarc.cli``, each with ``register(subparsers)``.
-COMMANDS = ("design", "params")
+COMMANDS = ("design", "params", "build", "print", "images")
 
 
 class UsageError(Exception):

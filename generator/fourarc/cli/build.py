@@ -1,0 +1,38 @@
+"""`fourarc build`: write one self-contained .scad file per part, the assembly and design.json."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from . import EnvironmentFault, add_design_options, inputs_from
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser("build", help="write the parts as self-contained OpenSCAD files")
+    add_design_options(parser)
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder (created if needed)")
+    parser.set_defaults(run=run)
+
+
+def write_design(args: argparse.Namespace, out: Path) -> tuple[str, list[Path]]:
+    """Validate, generate and write; nothing is written unless the design builds."""
+    from ..build import generate_files
+    from ..files import write_files
+    from ..geometry.design import Design
+
+    inputs, name = inputs_from(args)
+    files = generate_files(Design(inputs), name)  # raises ParamError before any write
+    try:
+        return name, write_files(out, files)
+    except OSError as err:
+        raise EnvironmentFault(f"cannot write to {out}: {err.strerror or err}") from None
+
+
+def run(args: argparse.Namespace) -> int:
+    name, written = write_design(args, Path(args.out))
+    for path in written:
+        print(f"wrote {path}")
+    print(f"{name}: {len(written)} files in {args.out}", file=sys.stderr)
+    return 0

@@ -1,0 +1,40 @@
+"""`fourarc images`: a PNG preview per part and of the exploded assembly (needs xvfb-run)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from . import EnvironmentFault, add_design_options
+from .build import write_design
+
+#: Assembly view direction (OpenSCAD --camera: translate, rotate, distance; --viewall fits it).
+ASSEMBLY_CAMERA = "0,0,0,70,0,35,0"
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser("images", help="PNG previews of every part and the exploded assembly")
+    add_design_options(parser)
+    parser.add_argument("--out", metavar="DIR", help="default: build/images/<design>")
+    parser.add_argument("--explode", type=float, default=25.0, help="assembly explode distance, mm")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..params.config import design_name
+    from ..parts.drive import PART_NAMES
+    from ..render import RenderError, png
+
+    name = design_name(args.config)
+    out = Path(args.out) if args.out else Path("build") / "images" / name
+    scad_dir = Path("build") / "scad" / name
+    write_design(args, scad_dir)
+    jobs = [(part, {}, None) for part in PART_NAMES]
+    jobs.append(("assembly", {"explode": f"{args.explode:g}"}, ASSEMBLY_CAMERA))
+    for part, defines, camera in jobs:
+        try:
+            res = png(scad_dir / f"{part}.scad", out / f"{part}.png", camera=camera, defines=defines)
+        except RenderError as err:
+            raise EnvironmentFault(f"image {part}: {err}") from None
+        print(f"{res.path} ({res.seconds:.1f} s)")
+    return 0

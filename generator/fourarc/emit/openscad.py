@@ -1,0 +1,201 @@
+"""OpenSCAD text for parts: self-contained files (no include/use) for 2021.01 and newer.
+
+Formatting only: every number and outline comes from :mod:`fourarc.parts`.
+Customizer variables go on top in tabs; baked point lists under
+``/* [Hidden] */``. Text from a config is escaped before it reaches the file.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+from .. import __version__
+from ..parts import csg
+
+SHAFT_MODULE = """\
+// Motor-shaft bore: "round", "d_flat" (flat facing +y) or "keyed" (key on +y).
+module shaft_bore(kind, d, fit, flat, key) {
+    r = d / 2 + fit;
+    if (kind == "d_flat")
+        intersection() { circle(r = r); translate([-r, -r]) square([2 * r, 2 * r - flat]); }
+    else if (kind == "keyed")
+        union() { circle(r = r); translate([-(key / 2 + fit), 0]) square([key + 2 * fit, d / 2 + key / 2 + fit]); }
+    else
+        circle(r = r);
+}
+"""
+
+
+def scad_string(text: str) -> str:
+    """An OpenSCAD string literal: quotes and backslashes escaped, control characters dropped."""
+    clean = "".join(c for c in text if ord(c) >= 32 and ord(c) != 127)
+    return '"' + clean.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def comment_text(text: str) -> str:
+    """Text safe inside a // comment (one line)."""
+    return "".join(c if ord(c) >= 32 and ord(c) != 127 else " " for c in text)
+
+
+def number(x: float) -> str:
+    """Fixed 6-decimal form without trailing zeros; deterministic across runs."""
+    text = f"{x:.6f}".rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "") else text
+
+
+def expr(x: csg.Num) -> str:
+    return x.name if isinstance(x, csg.Var) else number(float(x))
+
+
+def points_literal(points: np.ndarray) -> str:
+    rows = [f"[{number(x)},{number(y)}]" for x, y in points]
+    return "[\n" + ",\n".join(",".join(rows[i:i + 6]) for i in range(0, len(rows), 6)) + "]"
+
+
+def _shape(shape: csg.Shape, pad: str) -> str:
+    inner = pad + "    "
+    if isinstance(shape, csg.Circle):
+        at = shape.centre
+        body = f"circle(d = {expr(shape.d)});"
+        return pad + (f"translate([{number(at[0])}, {number(at[1])}]) " if at != (0.0, 0.0) else "") + body
+    if isinstance(shape, csg.Polygon):
+        return f"{pad}polygon({shape.outline.name});"
+    if isinstance(shape, csg.Offset):
+        sign = "-" if shape.sign < 0 else ""
+        return f"{pad}offset(r = {sign}{expr(shape.r)})\n{_shape(shape.child, inner)}"
+    if isinstance(shape, csg.RingOf):
+        n = expr(shape.count)
+        return (f"{pad}for (i = [0 : {n} - 1]) rotate({number(shape.start_deg)} + i * 360 / {n}) "
+                f"translate([{expr(shape.d)} / 2, 0])\n{_shape(shape.child, inner)}")
+    if isinstance(shape, csg.Shaft):
+        return (f"{pad}shaft_bore({scad_string(shape.kind)}, {expr(shape.d)}, {expr(shape.fit)}, "
+                f"{expr(shape.flat)}, {expr(shape.key)});")
+    if isinstance(shape, csg.Difference):
+        parts = "\n".join(_shape(s, inner) for s in (shape.first, *shape.rest))
+        return f"{pad}difference() {{\n{parts}\n{pad}}}"
+    raise TypeError(f"unknown shape {type(shape).__name__}")
+
+
+def _points_of(shape: csg.Shape) -> Iterable[csg.Points]:
+    if isinstance(shape, csg.Polygon):
+        yield shape.outline
+    elif isinstance(shape, (csg.Offset, csg.RingOf)):
+        yield from _points_of(shape.child)
+    elif isinstance(shape, csg.Difference):
+        for s in (shape.first, *shape.rest):
+            yield from _points_of(s)
+
+
+def _uses_shaft(shape: csg.Shape) -> bool:
+    if isinstance(shape, csg.Shaft):
+        return True
+    if isinstance(shape, (csg.Offset, csg.RingOf)):
+        return _uses_shaft(shape.child)
+    if isinstance(shape, csg.Difference):
+        return any(_uses_shaft(s) for s in (shape.first, *shape.rest))
+    return False
+
+
+def part_module(part: csg.Part) -> str:
+    """``module <name>() {...}`` drawing the print-oriented part."""
+    body = part.body
+    if isinstance(body, csg.Mesh):
+        solid = f"    polyhedron(points = {body.name}_points, faces = {body.name}_faces, convexity = 10);"
+    else:
+        solid = f"    linear_extrude(height = {expr(body.height)}, convexity = 10)\n{_shape(body.shape, '        ')}"
+    for hole in part.holes:
+        solid = (f"    difference() {{\n{_indent(solid)}\n"
+                 f"        translate([0, 0, {number(hole.z)}]) rotate([-90, 0, 0])\n"
+                 f"            cylinder(d = {expr(hole.d)}, h = {number(hole.length)}, $fn = 16);\n    }}")
+    return f"// {comment_text(part.title)}\nmodule {part.name}() {{\n{solid}\n}}\n"
+
+
+def _indent(text: str) -> str:
+    return "\n".join("    " + line if line else line for line in text.splitlines())
+
+
+def part_data(part: csg.Part) -> str:
+    """The baked arrays a part's module refers to."""
+    body = part.body
+    if isinstance(body, csg.Mesh):
+        faces = body.faces[:, ::-1]  # OpenSCAD wants faces clockwise seen from outside
+        face_rows = [f"[{a},{b},{c}]" for a, b, c in faces]
+        vert_rows = [f"[{number(x)},{number(y)},{number(z)}]" for x, y, z in body.vertices]
+        return (f"{body.name}_points = [\n" + _rows(vert_rows) + "];\n"
+                f"{body.name}_faces = [\n" + _rows(face_rows) + "];\n")
+    out = []
+    for pts in _points_of(body.shape):
+        out.append(f"// {comment_text(pts.doc)}\n{pts.name} = {points_literal(pts.points)};\n")
+    return "".join(out)
+
+
+def _rows(rows: Sequence[str], per_line: int = 8) -> str:
+    return ",\n".join(",".join(rows[i:i + per_line]) for i in range(0, len(rows), per_line)) + "\n"
+
+
+def variables_block(variables: Sequence[csg.Var], fn: int, extra: str = "") -> str:
+    """Customizer variables grouped by tab, then the hidden globals."""
+    seen: dict[str, csg.Var] = {}
+    for v in variables:
+        seen.setdefault(v.name, v)
+    tabs: dict[str, list[csg.Var]] = {}
+    for v in seen.values():
+        tabs.setdefault(v.tab, []).append(v)
+    lines: list[str] = []
+    for tab, vs in tabs.items():
+        lines.append(f"/* [{tab}] */")
+        for v in vs:
+            rng = f" // [{number(v.lo)}:{number(v.step)}:{number(v.hi)}]" if v.lo is not None else ""
+            lines.append(f"// {comment_text(v.doc)}")
+            lines.append(f"{v.name} = {number(v.value)};{rng}")
+        lines.append("")
+    lines.append("/* [Resolution] */")
+    lines.append("// segments of round features")
+    lines.append(f"fn = {fn}; // [24:4:720]")
+    lines.append(extra)
+    lines.append("/* [Hidden] */")
+    lines.append("$fn = fn;")
+    return "\n".join(lines) + "\n"
+
+
+def header(part_title: str, design_name: str, summary: Sequence[str], notes: Sequence[str] = ()) -> str:
+    lines = [f"// fourarc {__version__}: {comment_text(part_title)}",
+             f"// design: {comment_text(design_name)}"]
+    lines += [f"// {comment_text(s)}" for s in summary]
+    lines += [f"// note: {comment_text(n)}" for n in notes]
+    lines.append("// Self-contained: no include/use. Opens and renders alone in OpenSCAD 2021.01.")
+    return "\n".join(lines) + "\n\n"
+
+
+def part_file(part: csg.Part, design_name: str, title: str, summary: Sequence[str], fn: int) -> str:
+    """A whole self-contained .scad file for one printable part."""
+    shaft = SHAFT_MODULE + "\n" if not isinstance(part.body, csg.Mesh) and _uses_shaft(part.body.shape) else ""
+    return (header(part.title, design_name, summary, part.notes)
+            + variables_block(part.variables, fn)
+            + f"design_title = {scad_string(title)};\n\n"
+            + part_data(part) + "\n" + shaft + part_module(part) + f"\n{part.name}();\n")
+
+
+def assembly_file(parts: Sequence[csg.Part], placements: dict, design_name: str, title: str,
+                  summary: Sequence[str], fn: int) -> str:
+    """All parts in place, coloured, pulled apart along z by ``explode`` (preview only)."""
+    variables = [v for part in parts for v in part.variables]
+    explode = ("/* [Assembly] */\n// distance the parts are pulled apart along the axis (mm)\n"
+               "explode = 0; // [0:1:80]\n")
+    data = "".join(part_data(p) for p in parts)
+    modules = "".join(part_module(p) + "\n" for p in parts)
+    uses_shaft = any(not isinstance(p.body, csg.Mesh) and _uses_shaft(p.body.shape) for p in parts)
+    order = {"motor_mount": 0, "circular_spline": 1, "wave_generator": 2, "flex_spline": 3}
+    lines = []
+    for part in parts:
+        (x, y, z), flipped = placements[part.name]
+        k = order.get(part.name, 0)
+        place = f"translate([{number(x)}, {number(y)}, {number(z)} + {k} * explode])"
+        flip = " rotate([180, 0, 0])" if flipped else ""
+        lines.append(f"color({scad_string(part.color)}) {place}{flip} {part.name}();")
+    return (header("assembly (preview only, not for printing)", design_name, summary)
+            + variables_block(variables, fn, explode)
+            + f"design_title = {scad_string(title)};\n\n" + data + "\n"
+            + (SHAFT_MODULE + "\n" if uses_shaft else "") + modules + "\n".join(lines) + "\n")

@@ -1,0 +1,1 @@
+"""Parts: each printable part as a small CSG description (pure data) built from a Design."""

@@ -1,0 +1,28 @@
+"""Thin-section deep-groove ball bearings of the 618xx series (ISO 15), in mm."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Bearing:
+    """A ball bearing: bore, outer diameter and width, mm."""
+
+    name: str
+    bore: float
+    od: float
+    width: float
+
+
+#: bore x OD x width of the 618 series (dimension series 18).
+BEARINGS_618: dict[str, Bearing] = {
+    b.name: b
+    for b in (
+        Bearing("61804", 20, 32, 7), Bearing("61805", 25, 37, 7), Bearing("61806", 30, 42, 7),
+        Bearing("61807", 35, 47, 7), Bearing("61808", 40, 52, 7), Bearing("61809", 45, 58, 7),
+        Bearing("61810", 50, 65, 7), Bearing("61811", 55, 72, 9), Bearing("61812", 60, 78, 10),
+        Bearing("61813", 65, 85, 10), Bearing("61814", 70, 90, 10), Bearing("61815", 75, 95, 10),
+        Bearing("61816", 80, 100, 10), Bearing("61818", 90, 115, 13), Bearing("61820", 100, 125, 13),
+    )
+}

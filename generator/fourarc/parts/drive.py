@@ -1,0 +1,239 @@
+"""The printable parts of a drive, as CSG descriptions (:mod:`fourarc.parts.csg`).
+
+Assembly frame: z is the drive axis, the motor face at z = 0. The motor mount
+plate spans [0, mount_thickness]; the circular spline stands on it with its
+teeth from there to the top of the toothed band; the band and the cam sit
+``head_clearance`` above the plate (room for the motor screws' heads); the
+flex cup opens downward, its diaphragm on top. Every part is a single
+linear_extrude of a 2-D shape (fast in OpenSCAD; holes stay Customizer
+variables) except the flex spline, a cup emitted as one polyhedron because
+stacking prisms would need a CGAL union.
+
+Tooth clearance is one convention: the flex band is nominal and the
+circular spline's bore is grown by the whole ``clearance`` (round offset).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from shapely.geometry import Polygon as ShapelyPolygon
+
+from ..geometry import cam as cam_mod
+from ..geometry import outlines
+from ..geometry.design import Design
+from ..params.schema import ParamError
+from . import csg
+from .bearings import BEARINGS_618
+from .mesh import stack_mesh
+
+#: NEMA 17: 31 mm bolt square, 22 mm pilot.
+NEMA17_BOLT_SQUARE = 31.0
+PART_NAMES = ("wave_generator", "flex_spline", "circular_spline", "motor_mount")
+CAM_SEGMENTS = 360
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Derived sizes shared by several parts, mm."""
+
+    cup_length: float
+    wall_in: float        # flex bore radius (inner face of the wall)
+    wall_out: float       # cup wall outer radius, under the tooth roots
+    bolt_circle: float    # output bolt-circle diameter
+    cam_offset: float     # cam surface from the neutral line (negative: inside)
+    housing_d: float      # circular-spline flange and motor-mount diameter
+    housing_bolt_circle: float
+    band_z: float         # assembly height of the band's lower face
+    bearing_width: float
+
+
+def layout(design: Design) -> Layout:
+    """Check a design for building and derive the shared sizes; ParamError if it cannot be built."""
+    design.check_buildable()
+    p = design.inputs
+    R, wall = design.cam.R, p["wall"]
+    cup = p["cup_length"] if p["cup_length"] is not None else 0.8 * p["df"]
+    if cup < p["band_width"] + p["diaphragm"] + 2.0:
+        raise ParamError("cup_length", f"{cup:.1f} mm leaves no wall between band and diaphragm "
+                         f"(needs > {p['band_width'] + p['diaphragm'] + 2.0:.1f} mm)")
+    wall_in = R - 0.5 * wall
+    root = R + design.flex_root_offset
+    wall_out = min(R + 0.5 * wall, root - 0.02)  # keep the cup wall strictly under the roots
+    cam_offset, bearing_width = _cam_offset(design)
+    centre = p["centre_hole"]
+    bolt_circle = p["output_bolt_circle"]
+    if bolt_circle is None:
+        bolt_circle = 0.5 * (centre + 2.0 * wall_in)
+    if p["output_bolts"] > 0:
+        if 0.5 * (bolt_circle + p["output_bolt_hole"]) > wall_in - 1.0:
+            raise ParamError("output_bolt_circle", f"bolt holes reach the wall (bolt circle {bolt_circle:.1f} mm, "
+                             f"flex bore {2 * wall_in:.1f} mm)")
+        if 0.5 * (bolt_circle - p["output_bolt_hole"]) < 0.5 * centre + 1.0:
+            raise ParamError("output_bolt_circle", f"bolt holes reach the centre hole ({bolt_circle:.1f} mm)")
+        pitch = math.pi * bolt_circle / p["output_bolts"]
+        if pitch < p["output_bolt_hole"] + 1.0:
+            raise ParamError("output_bolts", f"{p['output_bolts']} holes of {p['output_bolt_hole']} mm do not fit "
+                             f"on a {bolt_circle:.1f} mm circle")
+    if centre > 2.0 * wall_in - 2.0:
+        raise ParamError("centre_hole", f"{centre} mm is wider than the flex bore {2 * wall_in:.1f} mm")
+    root_cs = design.circular_space.high_radius + p["clearance"]
+    housing_d = 2.0 * (root_cs + p["housing_wall"])
+    housing_bolt_circle = 2.0 * root_cs + p["housing_wall"]
+    if p["housing_bolt_hole"] > p["housing_wall"] - 1.0:
+        raise ParamError("housing_bolt_hole", f"{p['housing_bolt_hole']} mm does not fit in a "
+                         f"{p['housing_wall']} mm housing wall")
+    _check_shaft(design, cam_offset)
+    return Layout(cup_length=cup, wall_in=wall_in, wall_out=wall_out, bolt_circle=bolt_circle,
+                  cam_offset=cam_offset, housing_d=housing_d, housing_bolt_circle=housing_bolt_circle,
+                  band_z=p["mount_thickness"] + p["head_clearance"], bearing_width=bearing_width)
+
+
+def _cam_offset(design: Design) -> tuple[float, float]:
+    """Cam surface offset from the neutral line, and the bearing width (0 for a printed cam).
+
+    Offsetting the four arcs keeps them four arcs about the same centres with
+    perimeter pi (df + 2t): a bearing's inner ring (length pi bore) fits the
+    cam only when df = OD + wall, checked here.
+    """
+    p = design.inputs
+    wall = p["wall"]
+    if p["bearing"] == "printed":
+        return -(0.5 * wall + p["clearance"]), 0.0
+    b = BEARINGS_618[p["bearing"]]
+    t = -(0.5 * wall + 0.5 * (b.od - b.bore))
+    perimeter = design.cam.offset(t).perimeter
+    if abs(perimeter - math.pi * b.bore) > 0.05:
+        raise ParamError("df", f"bearing {b.name} ({b.bore:g}x{b.od:g}x{b.width:g} mm) needs df = OD + wall = "
+                         f"{b.od + wall:.2f} mm so its inner ring (pi x {b.bore:g} mm) fits the cam "
+                         f"({perimeter:.2f} mm)")
+    if b.width > p["band_width"]:
+        raise ParamError("band_width", f"the {b.width:g} mm wide bearing {b.name} is wider than the band")
+    return t, b.width
+
+
+def _check_shaft(design: Design, cam_offset: float) -> None:
+    p = design.inputs
+    inner = design.cam.offset(cam_offset).short_radius
+    if 0.5 * p["shaft_diameter"] + p["shaft_fit"] > inner - 3.0:
+        raise ParamError("shaft_diameter", f"{p['shaft_diameter']} mm bore leaves under 3 mm of cam "
+                         f"(cam short radius {inner:.1f} mm)")
+    if p["shaft"] == "d_flat" and p["shaft_flat"] >= 0.5 * p["shaft_diameter"]:
+        raise ParamError("shaft_flat", "the D-flat is deeper than the shaft's radius")
+    if p["shaft"] == "keyed" and p["key_width"] >= p["shaft_diameter"]:
+        raise ParamError("key_width", "the key is wider than the shaft")
+    if p["set_screw"] > p["band_width"] - 2.0:
+        raise ParamError("set_screw", f"a {p['set_screw']} mm hole does not fit in the {p['band_width']} mm cam")
+
+
+def _var(design: Design, name: str, doc: str, tab: str, lo: float, step: float, hi: float) -> csg.Var:
+    return csg.Var(name, float(design.inputs[name]), doc, tab, lo, step, hi)
+
+
+# -- parts -------------------------------------------------------------------
+def wave_generator(design: Design, lay: Layout) -> csg.Part:
+    """The four-arc cam, bored for the motor shaft, with a radial set-screw hole.
+
+    Printed option: the flex spline slides on the cam (radial ``clearance``). Bearing
+    option: the 618xx bearing's inner ring is deformed onto the cam.
+    """
+    p = design.inputs
+    nominal = cam_mod.cam_outline(design.cam, lay.cam_offset + p["clearance"] * (p["bearing"] == "printed"),
+                                  CAM_SEGMENTS)
+    fit = csg.Var("cam_clearance", p["clearance"] if p["bearing"] == "printed" else 0.0,
+                  "radial clearance of the flex spline on the cam", "Fit", 0.0, 0.01, 0.5)
+    shaft = csg.Shaft(p["shaft"], _var(design, "shaft_diameter", "motor shaft diameter", "Shaft", 2, 0.05, 30),
+                      _var(design, "shaft_fit", "radial clearance of the shaft bore", "Fit", 0, 0.01, 0.5),
+                      _var(design, "shaft_flat", "D-flat depth", "Shaft", 0.1, 0.05, 3),
+                      _var(design, "key_width", "key width", "Shaft", 0.5, 0.1, 10))
+    outline = csg.Points("cam_outline", nominal, "four-arc line offset to the cam's nominal surface (mm)")
+    shape = csg.Difference(csg.Offset(fit, csg.Polygon(outline), sign=-1.0), (shaft,))
+    holes = ()
+    variables = [fit, shaft.d, shaft.fit, shaft.flat, shaft.key]
+    if p["set_screw"] > 0:
+        screw = _var(design, "set_screw", "set-screw hole diameter (M3 tap 2.9)", "Shaft", 0, 0.1, 8)
+        holes = (csg.RadialHole(screw, 0.5 * p["band_width"], design.cam.R + 5.0),)
+        variables.append(screw)
+    bearing = f"bearing {p['bearing']}" if p["bearing"] != "printed" else "printed sliding cam"
+    return csg.Part("wave_generator", f"wave generator ({bearing})",
+                    csg.Extrude(p["band_width"], shape), holes, tuple(variables), color="silver")
+
+
+def flex_spline(design: Design, lay: Layout) -> csg.Part:
+    """Cup: diaphragm (on the bed), thin wall, toothed band at the open end (on top).
+
+    One polyhedron built from stacked prisms; print-oriented with the diaphragm down.
+    """
+    p = design.inputs
+    fn = p["fn"]
+    teeth = outlines.flex_outline(design)
+    bore = csg.circle_points(2.0 * lay.wall_in, fn)
+    wall_ring = csg.circle_points(2.0 * lay.wall_out, fn)
+    holes = [csg.circle_points(p["centre_hole"], max(24, fn // 2))] if p["centre_hole"] > 0 else []
+    for k in range(p["output_bolts"]):
+        a = 2.0 * math.pi * k / p["output_bolts"]
+        c = (0.5 * lay.bolt_circle * math.cos(a), 0.5 * lay.bolt_circle * math.sin(a))
+        holes.append(csg.circle_points(p["output_bolt_hole"], 24, c))
+    t_d, L, bw = p["diaphragm"], lay.cup_length, p["band_width"]
+    layers = [
+        (0.0, t_d, ShapelyPolygon(wall_ring, holes)),
+        (t_d, L - bw, ShapelyPolygon(wall_ring, [bore])),
+        (L - bw, L, ShapelyPolygon(teeth, [bore])),
+    ]
+    vertices, faces = stack_mesh(layers)
+    return csg.Part("flex_spline", "flex spline (cup, diaphragm on the bed)",
+                    csg.Mesh("flex_spline", vertices, faces), (),
+                    notes=("One polyhedron: its holes and teeth are baked; change them with "
+                           "`fourarc build --set ...`.",), color="orange")
+
+
+def circular_spline(design: Design, lay: Layout) -> csg.Part:
+    """Internal Zc-tooth ring in a round flange with the housing bolt circle."""
+    p = design.inputs
+    bore = csg.Points("bore", outlines.circular_outline(design), "nominal toothed bore (mm)")
+    clearance = _var(design, "clearance", "tooth clearance: the bore grows by this much", "Fit", 0, 0.01, 1)
+    hole = _var(design, "housing_bolt_hole", "housing bolt hole (M3 clearance)", "Holes", 1, 0.1, 12)
+    count = _var(design, "housing_bolts", "housing bolts", "Holes", 3, 1, 24)
+    shape = csg.Difference(csg.Circle(lay.housing_d), (
+        csg.Offset(clearance, csg.Polygon(bore)),
+        csg.RingOf(count, lay.housing_bolt_circle, csg.Circle(hole), start_deg=30.0),
+    ))
+    height = p["head_clearance"] + p["band_width"]
+    return csg.Part("circular_spline", "circular spline (internal teeth, housing flange)",
+                    csg.Extrude(height, shape), (), (clearance, hole, count), color="steelblue")
+
+
+def motor_mount(design: Design, lay: Layout) -> csg.Part:
+    """Plate with the NEMA 17 pattern (31 mm square, 22 mm pilot) and the housing bolt circle."""
+    p = design.inputs
+    nema = _var(design, "nema_hole", "NEMA 17 screw hole", "Holes", 2, 0.1, 6)
+    pilot = _var(design, "pilot_diameter", "NEMA 17 pilot hole", "Holes", 10, 0.1, 40)
+    hole = _var(design, "mount_bolt_hole", "housing bolt tap hole (M3: 2.9)", "Holes", 1, 0.1, 12)
+    count = _var(design, "housing_bolts", "housing bolts", "Holes", 3, 1, 24)
+    shape = csg.Difference(csg.Circle(lay.housing_d), (
+        csg.Circle(pilot),
+        csg.RingOf(4, NEMA17_BOLT_SQUARE * math.sqrt(2.0), csg.Circle(nema), start_deg=45.0),
+        csg.RingOf(count, lay.housing_bolt_circle, csg.Circle(hole), start_deg=30.0),
+    ))
+    return csg.Part("motor_mount", "motor mount (NEMA 17)", csg.Extrude(p["mount_thickness"], shape), (),
+                    (nema, pilot, hole, count), color="dimgray")
+
+
+def build_parts(design: Design) -> tuple[Layout, tuple[csg.Part, ...]]:
+    """Every printable part of a design, in :data:`PART_NAMES` order."""
+    lay = layout(design)
+    makers = (wave_generator, flex_spline, circular_spline, motor_mount)
+    return lay, tuple(make(design, lay) for make in makers)
+
+
+def placements(design: Design, lay: Layout) -> dict[str, tuple[tuple[float, float, float], bool]]:
+    """Where each print-oriented part sits in the assembly: (translation, flipped upside down)."""
+    p = design.inputs
+    return {
+        "motor_mount": ((0.0, 0.0, 0.0), False),
+        "circular_spline": ((0.0, 0.0, p["mount_thickness"]), False),
+        "wave_generator": ((0.0, 0.0, lay.band_z), False),
+        "flex_spline": ((0.0, 0.0, lay.band_z + lay.cup_length), True),
+    }
+

@@ -1,0 +1,98 @@
+"""What a part's CSG description predicts: its cross-section, volume and bounding box.
+
+Evaluated with shapely using OpenSCAD's own discretisation (circles of $fn
+vertices at 360 i/n degrees, round offsets with $fn segments per turn), so a
+rendered STL must agree closely; tests compare the two.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.affinity import rotate, translate
+from shapely.geometry import LineString
+from shapely.geometry import Polygon as ShapelyPolygon
+
+from . import csg
+from .mesh import mesh_volume
+
+SET_SCREW_SEGMENTS = 16
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """Predicted volume (mm^3) and bounding box ((xmin, ymin, zmin), (xmax, ymax, zmax)) of a part."""
+
+    volume: float
+    bbox_min: tuple[float, float, float]
+    bbox_max: tuple[float, float, float]
+
+
+def shape2d(shape: csg.Shape, fn: int):
+    """The shapely geometry of a 2-D CSG shape."""
+    if isinstance(shape, csg.Circle):
+        return ShapelyPolygon(csg.circle_points(csg.value(shape.d), fn, shape.centre))
+    if isinstance(shape, csg.Polygon):
+        return ShapelyPolygon(shape.outline.points)
+    if isinstance(shape, csg.Offset):
+        r = shape.sign * csg.value(shape.r)
+        child = shape2d(shape.child, fn)
+        return child if r == 0 else child.buffer(r, quad_segs=max(1, fn // 4))
+    if isinstance(shape, csg.RingOf):
+        child = shape2d(shape.child, fn)
+        n, d = int(csg.value(shape.count)), csg.value(shape.d)
+        copies = [rotate(translate(child, 0.5 * d, 0.0), shape.start_deg + 360.0 * i / n, origin=(0, 0))
+                  for i in range(n)]
+        return shapely.union_all(copies)
+    if isinstance(shape, csg.Shaft):
+        return shaft_bore(shape, fn)
+    if isinstance(shape, csg.Difference):
+        first = shape2d(shape.first, fn)
+        return first.difference(shapely.union_all([shape2d(s, fn) for s in shape.rest]))
+    raise TypeError(f"unknown shape {type(shape).__name__}")
+
+
+def shaft_bore(shaft: csg.Shaft, fn: int):
+    """The bore for a motor shaft, as the emitted OpenSCAD module draws it."""
+    r = 0.5 * csg.value(shaft.d) + csg.value(shaft.fit)
+    bore = ShapelyPolygon(csg.circle_points(2.0 * r, fn))
+    if shaft.kind == "d_flat":
+        flat = csg.value(shaft.flat)
+        return bore.intersection(shapely.box(-r, -r, r, r - flat))
+    if shaft.kind == "keyed":
+        half = 0.5 * csg.value(shaft.key) + csg.value(shaft.fit)
+        return bore.union(shapely.box(-half, 0.0, half, 0.5 * csg.value(shaft.d) + half))
+    return bore
+
+
+def predict(part: csg.Part, fn: int) -> Prediction:
+    """Volume and bounding box the part's description implies."""
+    body = part.body
+    if isinstance(body, csg.Mesh):
+        v = body.vertices
+        return Prediction(mesh_volume(v, body.faces), tuple(v.min(axis=0)), tuple(v.max(axis=0)))
+    section = shape2d(body.shape, fn)
+    h = csg.value(body.height)
+    volume = section.area * h
+    for hole in part.holes:
+        volume -= _radial_hole_volume(section, hole)
+    x0, y0, x1, y1 = section.bounds
+    return Prediction(volume, (x0, y0, 0.0), (x1, y1, h))
+
+
+def _radial_hole_volume(section, hole: csg.RadialHole) -> float:
+    """Cross-section area of the hole times its length inside the material along +y."""
+    d = csg.value(hole.d)
+    area = 0.5 * SET_SCREW_SEGMENTS * (0.5 * d) ** 2 * math.sin(2.0 * math.pi / SET_SCREW_SEGMENTS)
+    inside = section.intersection(LineString([(0.0, 0.0), (0.0, hole.length)])).length
+    return area * inside
+
+
+def section_area(part: csg.Part, fn: int) -> float:
+    """Area of an extruded part's cross-section, mm^2 (NaN for meshes)."""
+    if isinstance(part.body, csg.Mesh):
+        return float(np.nan)
+    return shape2d(part.body.shape, fn).area

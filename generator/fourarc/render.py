@@ -1,0 +1,90 @@
+"""Running headless OpenSCAD: STL/3MF export and PNG previews (under xvfb-run).
+
+Outputs are written to a temporary sibling and renamed, so a failed or
+interrupted render never leaves a half-written file.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+INSTALL_HINT = "install it with: apt-get install openscad (Debian; or run `make print`, which does)"
+FORMATS = {"stl": "binstl", "3mf": "3mf"}
+
+
+class RenderError(Exception):
+    """OpenSCAD is missing or failed; the message names the file and says why."""
+
+
+@dataclass(frozen=True)
+class RenderResult:
+    path: Path
+    seconds: float
+    size: int
+
+
+def openscad_command() -> str:
+    """The OpenSCAD executable: $FOURARC_OPENSCAD, else `openscad` on PATH."""
+    exe = os.environ.get("FOURARC_OPENSCAD") or shutil.which("openscad")
+    if not exe or not Path(exe).exists():
+        raise RenderError(f"OpenSCAD not found; {INSTALL_HINT}")
+    return exe
+
+
+def _run(cmd: list[str], what: str, timeout: float) -> None:
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except FileNotFoundError:
+        raise RenderError(f"{what}: {cmd[0]} not found; {INSTALL_HINT}") from None
+    except subprocess.TimeoutExpired:
+        raise RenderError(f"{what}: OpenSCAD took longer than {timeout:.0f} s") from None
+    if proc.returncode != 0:
+        lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
+        detail = next((ln for ln in lines if "ERROR" in ln or "WARNING" in ln), lines[-1] if lines else "")
+        raise RenderError(f"{what}: OpenSCAD failed (exit {proc.returncode}): {detail.strip()[:300]}")
+
+
+def export(scad: Path, out: Path, fmt: str = "stl", timeout: float = 600.0) -> RenderResult:
+    """Render ``scad`` to ``out`` (STL as binary, or 3MF) with --hardwarnings."""
+    exe = openscad_command()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=f".{fmt}", dir=out.parent)
+    os.close(fd)
+    start = time.perf_counter()
+    try:
+        _run([exe, "--hardwarnings", "-q", "--export-format", FORMATS[fmt], "-o", tmp, str(scad.resolve())],
+             scad.stem, timeout)
+        if Path(tmp).stat().st_size == 0:
+            raise RenderError(f"{scad.stem}: OpenSCAD wrote an empty file")
+        os.replace(tmp, out)
+    finally:
+        Path(tmp).unlink(missing_ok=True)
+    return RenderResult(out, time.perf_counter() - start, out.stat().st_size)
+
+
+def png(scad: Path, out: Path, size: tuple[int, int] = (800, 600), camera: str | None = None,
+        defines: dict[str, str] | None = None, timeout: float = 300.0) -> RenderResult:
+    """A preview PNG; OpenSCAD needs a display for PNGs, so this runs it under xvfb-run."""
+    exe = openscad_command()
+    xvfb = shutil.which("xvfb-run")
+    if not xvfb:
+        raise RenderError("xvfb-run not found; install it with: apt-get install xvfb xauth")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=".png", dir=out.parent)
+    os.close(fd)
+    view = (["--camera", camera] if camera else []) + ["--viewall", "--autocenter"]
+    extra = [arg for k, v in (defines or {}).items() for arg in ("-D", f"{k}={v}")]
+    start = time.perf_counter()
+    try:
+        _run([xvfb, "-a", exe, "-q", *view, "--imgsize", f"{size[0]},{size[1]}", "--colorscheme", "Tomorrow",
+              *extra, "-o", tmp, str(scad.resolve())], out.stem, timeout)
+        os.replace(tmp, out)
+    finally:
+        Path(tmp).unlink(missing_ok=True)
+    return RenderResult(out, time.perf_counter() - start, out.stat().st_size)
