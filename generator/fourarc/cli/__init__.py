@@ -17,8 +17,9 @@ from typing import Any, NoReturn
 from ..params.config import design_name, parse_sets, resolve
 from ..params.schema import PARAMS, Inputs, ParamError, parse_text
 
-#: One module per subcommand under ``fourarc.cli``, each with ``register(subparsers)``.
-COMMANDS = ("design", "params", "build", "print", "images")
+#: Modules under ``fourarc.cli``, each with ``register(subparsers)`` adding its subcommand(s)
+#: (``printing`` adds `print`: a module named print would shadow the builtin here).
+COMMANDS = ("design", "params", "build", "printing", "images")
 
 
 class UsageError(Exception):

@@ -63,6 +63,8 @@ def layout(design: Design) -> Layout:
     wall_out = min(R + 0.5 * wall, root - 0.02)  # keep the cup wall strictly under the roots
     cam_offset, bearing_width = _cam_offset(design)
     centre = p["centre_hole"]
+    if centre > 2.0 * wall_in - 2.0:
+        raise ParamError("centre_hole", f"{centre} mm is wider than the flex bore {2 * wall_in:.1f} mm")
     bolt_circle = p["output_bolt_circle"]
     if bolt_circle is None:
         bolt_circle = 0.5 * (centre + 2.0 * wall_in)
@@ -76,8 +78,6 @@ def layout(design: Design) -> Layout:
         if pitch < p["output_bolt_hole"] + 1.0:
             raise ParamError("output_bolts", f"{p['output_bolts']} holes of {p['output_bolt_hole']} mm do not fit "
                              f"on a {bolt_circle:.1f} mm circle")
-    if centre > 2.0 * wall_in - 2.0:
-        raise ParamError("centre_hole", f"{centre} mm is wider than the flex bore {2 * wall_in:.1f} mm")
     root_cs = design.circular_space.high_radius + p["clearance"]
     housing_d = 2.0 * (root_cs + p["housing_wall"])
     housing_bolt_circle = 2.0 * root_cs + p["housing_wall"]

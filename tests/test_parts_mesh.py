@@ -1,0 +1,40 @@
+"""Stacked-prism meshes: closed, outward, exact volume; crossing layers refused."""
+
+import math
+
+import numpy as np
+import pytest
+import trimesh
+from hypothesis import given
+from hypothesis import strategies as st
+from shapely.geometry import Polygon
+
+from fourarc.parts.csg import circle_points
+from fourarc.parts.mesh import mesh_volume, stack_mesh
+
+
+def ring(r_out, r_in, n=64, holes=()):
+    return Polygon(circle_points(2 * r_out, n), [circle_points(2 * r_in, n), *holes] if r_in else list(holes))
+
+
+@given(st.floats(5, 50), st.floats(0.2, 0.9), st.floats(0.5, 10), st.integers(0, 8))
+def test_cup_stack_is_watertight_with_exact_volume(r, frac, h, bolts):
+    rb = 0.5 * frac * r  # bolt holes well inside the bore of the layer above
+    holes = [circle_points(0.2 * frac * r, 12, (rb * math.cos(a), rb * math.sin(a)))
+             for a in 2 * math.pi * np.arange(bolts) / max(bolts, 1)]
+    layers = [(0.0, h, Polygon(circle_points(2 * r, 64), holes)),
+              (h, 3 * h, ring(r, frac * r)),
+              (3 * h, 4 * h, ring(1.1 * r, frac * r))]
+    v, f = stack_mesh(layers)
+    mesh = trimesh.Trimesh(v, f, process=False)
+    assert mesh.is_watertight and mesh.is_winding_consistent and mesh.body_count == 1
+    expected = sum((z1 - z0) * p.area for z0, z1, p in layers)
+    assert mesh_volume(v, f) == pytest.approx(expected, rel=1e-9)
+    assert mesh.volume == pytest.approx(expected, rel=1e-9)  # positive: faces point outward
+
+
+def test_crossing_layers_are_refused():
+    square = Polygon([(-10, -10), (10, -10), (10, 10), (-10, 10)])
+    disc = Polygon(circle_points(24, 64))  # crosses the square's sides
+    with pytest.raises(ValueError, match="crossing"):
+        stack_mesh([(0, 1, square), (1, 2, disc)])
