@@ -9,7 +9,7 @@ STAMP   := $(VENV)/.installed-stamp
 DESIGN  ?=
 FORMAT  ?= stl
 
-.PHONY: all print test test-slow bench images examples scad-presets clean setup openscad
+.PHONY: all print test test-slow bench images examples readme clean setup openscad
 
 all: print
 
@@ -42,6 +42,9 @@ bench: $(STAMP) openscad
 images: $(STAMP)
 	@sh tools/ensure-openscad --display
 	$(FOURARC) images $(if $(DESIGN),--config $(DESIGN))
+
+readme: $(STAMP)
+	$(PY) tools/update_readme.py README.md
 
 clean:
 	rm -rf build
