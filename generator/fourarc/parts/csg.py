@@ -105,12 +105,26 @@ class Extrude:
 
 
 @dataclass(frozen=True)
+class Prism:
+    """One layer of a stacked body: the region between ``outline`` and its ``holes``, z0..z1 (mm)."""
+
+    z0: float
+    z1: float
+    outline: NDArray
+    holes: tuple[NDArray, ...] = ()
+
+
+@dataclass(frozen=True)
 class Mesh:
-    """A closed triangle mesh (counter-clockwise seen from outside), emitted as polyhedron()."""
+    """A closed triangle mesh (counter-clockwise seen from outside), emitted as polyhedron().
+
+    ``layers`` is the stack of prisms it was built from, for independent reconstructions.
+    """
 
     name: str
     vertices: NDArray
     faces: NDArray
+    layers: tuple[Prism, ...] = ()
 
 
 @dataclass(frozen=True)

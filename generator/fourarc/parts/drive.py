@@ -176,14 +176,14 @@ def flex_spline(design: Design, lay: Layout) -> csg.Part:
         c = (0.5 * lay.bolt_circle * math.cos(a), 0.5 * lay.bolt_circle * math.sin(a))
         holes.append(csg.circle_points(p["output_bolt_hole"], 24, c))
     t_d, L, bw = p["diaphragm"], lay.cup_length, p["band_width"]
-    layers = [
-        (0.0, t_d, ShapelyPolygon(wall_ring, holes)),
-        (t_d, L - bw, ShapelyPolygon(wall_ring, [bore])),
-        (L - bw, L, ShapelyPolygon(teeth, [bore])),
-    ]
-    vertices, faces = stack_mesh(layers)
+    layers = (
+        csg.Prism(0.0, t_d, wall_ring, tuple(holes)),
+        csg.Prism(t_d, L - bw, wall_ring, (bore,)),
+        csg.Prism(L - bw, L, teeth, (bore,)),
+    )
+    vertices, faces = stack_mesh([(q.z0, q.z1, ShapelyPolygon(q.outline, q.holes)) for q in layers])
     return csg.Part("flex_spline", "flex spline (cup, diaphragm on the bed)",
-                    csg.Mesh("flex_spline", vertices, faces), (),
+                    csg.Mesh("flex_spline", vertices, faces, layers), (),
                     notes=("One polyhedron: its holes and teeth are baked; change them with "
                            "`fourarc build --set ...`.",), color="orange")
 
