@@ -187,13 +187,14 @@ def assembly_file(parts: Sequence[csg.Part], placements: dict, design_name: str,
     data = "".join(part_data(p) for p in parts)
     modules = "".join(part_module(p) + "\n" for p in parts)
     uses_shaft = any(not isinstance(p.body, csg.Mesh) and _uses_shaft(p.body.shape) for p in parts)
-    order = {"motor_mount": 0, "circular_spline": 1, "wave_generator": 2, "flex_spline": 3}
+    order = {"motor_mount": 0, "circular_spline": 1, "wave_generator": 2, "flex_spline": 3, "housing": 4,
+             "output_flange": 5, "end_cover": 6}
     lines = []
     for part in parts:
         (x, y, z), flipped = placements[part.name]
         k = order.get(part.name, 0)
         place = f"translate([{number(x)}, {number(y)}, {number(z)} + {k} * explode])"
-        flip = " rotate([180, 0, 0])" if flipped else ""
+        flip = " mirror([0, 0, 1])" if flipped else ""
         lines.append(f"color({scad_string(part.color)}) {place}{flip} {part.name}();")
     return (header("assembly (preview only, not for printing)", design_name, summary)
             + variables_block(variables, fn, explode)

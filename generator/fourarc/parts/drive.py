@@ -27,10 +27,12 @@ from ..params.schema import ParamError
 from . import csg
 from .bearings import BEARINGS_618
 from .mesh import stack_mesh
+from .output import OutputStack, end_cover, housing, output_flange, output_stack
 
 #: NEMA 17: 31 mm bolt square, 22 mm pilot.
 NEMA17_BOLT_SQUARE = 31.0
-PART_NAMES = ("wave_generator", "flex_spline", "circular_spline", "motor_mount")
+PART_NAMES = ("wave_generator", "flex_spline", "circular_spline", "motor_mount", "housing",
+              "output_flange", "end_cover")
 CAM_SEGMENTS = 360
 
 
@@ -209,7 +211,8 @@ def motor_mount(design: Design, lay: Layout) -> csg.Part:
     p = design.inputs
     nema = _var(design, "nema_hole", "NEMA 17 screw hole", "Holes", 2, 0.1, 6)
     pilot = _var(design, "pilot_diameter", "NEMA 17 pilot hole", "Holes", 10, 0.1, 40)
-    hole = _var(design, "mount_bolt_hole", "housing bolt tap hole (M3: 2.9)", "Holes", 1, 0.1, 12)
+    hole = _var(design, "mount_bolt_hole", "housing screw clearance hole (M3; screws come from below)",
+                "Holes", 1, 0.1, 12)
     count = _var(design, "housing_bolts", "housing bolts", "Holes", 3, 1, 24)
     shape = csg.Difference(csg.Circle(lay.housing_d), (
         csg.Circle(pilot),
@@ -223,17 +226,21 @@ def motor_mount(design: Design, lay: Layout) -> csg.Part:
 def build_parts(design: Design) -> tuple[Layout, tuple[csg.Part, ...]]:
     """Every printable part of a design, in :data:`PART_NAMES` order."""
     lay = layout(design)
-    makers = (wave_generator, flex_spline, circular_spline, motor_mount)
-    return lay, tuple(make(design, lay) for make in makers)
+    out = output_stack(design, lay)
+    parts = tuple(make(design, lay) for make in (wave_generator, flex_spline, circular_spline, motor_mount))
+    return lay, parts + tuple(make(design, lay, out) for make in (housing, output_flange, end_cover))
 
 
 def placements(design: Design, lay: Layout) -> dict[str, tuple[tuple[float, float, float], bool]]:
-    """Where each print-oriented part sits in the assembly: (translation, flipped upside down)."""
+    """Where each print-oriented part sits in the assembly: (translation, mirrored in z first)."""
     p = design.inputs
+    out: OutputStack = output_stack(design, lay)
     return {
         "motor_mount": ((0.0, 0.0, 0.0), False),
         "circular_spline": ((0.0, 0.0, p["mount_thickness"]), False),
         "wave_generator": ((0.0, 0.0, lay.band_z), False),
         "flex_spline": ((0.0, 0.0, lay.band_z + lay.cup_length), True),
+        "housing": ((0.0, 0.0, out.z_top), True),
+        "output_flange": ((0.0, 0.0, out.z_diaphragm), False),
+        "end_cover": ((0.0, 0.0, out.z_top), False),
     }
-
