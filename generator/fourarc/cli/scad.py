@@ -1,0 +1,130 @@
+"""`fourarc scad`: the native OpenSCAD side (scad/fourarc.scad + scad/harmonic_drive.scad).
+
+    fourarc scad generate [--check]     regenerate the entry file, presets, the library's schema block
+                                        and tests/vectors from the schema and examples/
+    fourarc scad presets                list the parameter sets of scad/harmonic_drive.json
+    fourarc scad render --preset NAME [--part PART] -o OUT.stl
+                                        render one preset headless (the preset name is checked:
+                                        OpenSCAD silently ignores an unknown -P name)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from . import EnvironmentFault, UsageError
+
+#: The repository this package was installed from (editable install), used by default.
+REPO_ROOT = Path(__file__).resolve().parents[3]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from ..emit.customizer import PART_CHOICES
+
+    parser = sub.add_parser("scad", help="the native OpenSCAD library: regenerate, list presets, render a preset")
+    parser.add_argument("--root", type=Path, default=REPO_ROOT, metavar="DIR",
+                        help="repository root holding scad/, examples/ and tests/ (default: %(default)s)")
+    actions = parser.add_subparsers(dest="scad_action", required=True, parser_class=type(parser))
+    gen = actions.add_parser("generate", help="write scad/harmonic_drive.scad + .json, the library's schema "
+                                              "block and tests/vectors/native.json")
+    gen.add_argument("--check", action="store_true", help="write nothing; exit 1 if any file is out of date")
+    gen.set_defaults(run=run_generate)
+    lst = actions.add_parser("presets", help="list the parameter sets in scad/harmonic_drive.json")
+    lst.set_defaults(run=run_presets)
+    ren = actions.add_parser("render", help="render a preset's part headless with OpenSCAD")
+    ren.add_argument("--preset", required=True, help="parameter set name (see `fourarc scad presets`)")
+    ren.add_argument("--part", default="flex_spline", choices=PART_CHOICES)
+    ren.add_argument("-o", "--out", required=True, type=Path, metavar="FILE", help="output .stl, .3mf, .off or .png")
+    ren.set_defaults(run=run_render)
+
+
+def preset_names(root: Path) -> list[str]:
+    """Names of the parameter sets in ``root/scad/harmonic_drive.json``."""
+    from ..emit.customizer import PRESETS_NAME
+
+    path = root / "scad" / PRESETS_NAME
+    try:
+        return list(json.loads(path.read_text(encoding="utf-8"))["parameterSets"])
+    except (OSError, ValueError, KeyError) as err:
+        raise EnvironmentFault(f"cannot read the presets {path}: {err}") from None
+
+
+def render_command(root: Path, preset: str, part: str, out: Path) -> list[str]:
+    """The OpenSCAD command line for one preset and part (absolute paths, --hardwarnings for meshes)."""
+    from ..emit.customizer import ENTRY_NAME, PART_CHOICES, PRESETS_NAME
+    from ..render import FORMATS, openscad_command
+
+    names = preset_names(root)
+    if preset not in names:
+        raise UsageError(f"--preset: no parameter set {preset!r} in scad/{PRESETS_NAME} (have: {', '.join(names)})")
+    if part not in PART_CHOICES:
+        raise UsageError(f"--part: {part!r} is not one of {', '.join(PART_CHOICES)}")
+    fmt = out.suffix.lower().lstrip(".")
+    cmd = [openscad_command()]
+    if fmt == "png":
+        cmd += ["--viewall", "--autocenter", "--imgsize", "1000,750", "--colorscheme", "Tomorrow", "--render"]
+    else:
+        cmd += ["--hardwarnings", "--export-format", FORMATS.get(fmt, fmt)]
+    return cmd + ["-q", "-p", str((root / "scad" / PRESETS_NAME).resolve()), "-P", preset,
+                  "-D", f'part="{part}"', "-o", str(out.resolve()), str((root / "scad" / ENTRY_NAME).resolve())]
+
+
+def run_generate(args: argparse.Namespace) -> int:
+    from ..emit.customizer import generated_files
+    from ..files import write_atomic
+
+    files = generated_files(args.root)
+    stale = [path for path, text in files.items()
+             if not path.is_file() or path.read_text(encoding="utf-8") != text]
+    if args.check:
+        for path in stale:
+            print(f"out of date: {path}", file=sys.stderr)
+        return 1 if stale else 0
+    for path in stale:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            write_atomic(path, files[path].encode("utf-8"))
+        except OSError as err:
+            raise EnvironmentFault(f"cannot write {path}: {err.strerror or err}") from None
+        print(f"wrote {path}")
+    if not stale:
+        print("all generated files are up to date", file=sys.stderr)
+    return 0
+
+
+def run_presets(args: argparse.Namespace) -> int:
+    for name in preset_names(args.root):
+        print(name)
+    return 0
+
+
+def run_render(args: argparse.Namespace) -> int:
+    import shutil
+    import subprocess
+    import time
+
+    from ..render import RenderError
+
+    try:
+        cmd = render_command(args.root, args.preset, args.part, args.out)
+    except RenderError as err:
+        raise EnvironmentFault(str(err)) from None
+    if args.out.suffix.lower() == ".png":
+        xvfb = shutil.which("xvfb-run")
+        if not xvfb:
+            raise EnvironmentFault("xvfb-run not found; install it with: apt-get install xvfb xauth")
+        cmd = [xvfb, "-a", *cmd]
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    seconds = time.perf_counter() - start
+    if proc.returncode != 0:
+        lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
+        detail = next((ln for ln in lines if "ERROR" in ln or "WARNING" in ln), lines[-1] if lines else "")
+        raise EnvironmentFault(f"{args.preset}/{args.part}: OpenSCAD failed (exit {proc.returncode}): "
+                               f"{detail.strip()[:300]}")
+    print(f"{args.out} ({seconds:.2f} s)")
+    return 0
