@@ -141,7 +141,7 @@ PARAMS: tuple[Param, ...] = (
                    "61812", "61813", "61814", "61815", "61816", "61818", "61820")),
     Param("bearing_fit", "float", 0.05, "radial clearance of printed bearing seats", "Output",
           unit="mm", min=0.0, max=0.5, step=0.01),
-    Param("flange_thickness", "float", 4.0, "output flange disc on the diaphragm", "Output",
+    Param("flange_thickness", "float", 5.0, "output flange disc on the diaphragm", "Output",
           unit="mm", min=2.0, max=20.0, step=0.5),
     Param("cover_thickness", "float", 4.0, "end cover clamping the output bearing", "Output",
           unit="mm", min=2.0, max=20.0, step=0.5),

@@ -1,0 +1,160 @@
+"""Assembly fit checks on real meshes: every part rendered by OpenSCAD and placed as in
+``assembly.scad`` (explode 0), bearings and screws added as solids, then manifold3d
+booleans answer: does anything collide, does every screw pass its clearance holes and
+bite at least 3 mm of thread, and does the axial stack-up close?
+
+Intended overlaps are not collisions: the cam inside the undeformed flex spline (it
+deforms it; checked by perimeter instead), the undeformed flex teeth against the
+circular spline's (they mesh only deformed; the engagement simulation checks them at
+nominal geometry) and screws in their tapped holes (that is the thread). Contact means touching: no overlap in place, overlap once moved 0.05 mm
+toward each other.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import manifold3d as m3d
+import numpy as np
+from numpy.typing import NDArray
+
+from .geometry.design import Design
+from .parts import bom, drive
+from .parts.output import output_stack
+
+COLLISION_MM3 = 1e-3
+NUDGE = 0.05
+SHANK_D = 3.0
+PROBE = (1.46, 1.49)   # radii between an M3 tap hole (1.45) and the thread's crest (1.5)
+INTENDED = {frozenset({"wave_generator", "flex_spline"}), frozenset({"flex_spline", "circular_spline"})}
+
+
+@dataclass(frozen=True)
+class FitReport:
+    collisions: tuple[tuple[str, str, float], ...]
+    screws: tuple[dict, ...]
+    contacts: tuple[tuple[str, str, bool], ...]
+    cam_slack_mm: float
+    problems: tuple[str, ...] = field(default=())
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+
+def manifold(vertices: NDArray, faces: NDArray) -> m3d.Manifold:
+    mesh = m3d.Mesh(vert_properties=np.asarray(vertices, dtype=np.float32),
+                    tri_verts=np.asarray(faces, dtype=np.uint32))
+    solid = m3d.Manifold(mesh)
+    if solid.status() != m3d.Error.NoError:
+        raise ValueError(f"mesh is not a closed manifold ({solid.status()})")
+    return solid
+
+
+def place(solid: m3d.Manifold, placement: tuple[tuple[float, float, float], bool]) -> m3d.Manifold:
+    (x, y, z), mirrored = placement
+    if mirrored:
+        solid = solid.mirror([0.0, 0.0, 1.0])
+    return solid.translate([x, y, z])
+
+
+def _ring(inner_d: float, outer_d: float, z0: float, height: float, segments: int = 96) -> m3d.Manifold:
+    outer = m3d.Manifold.cylinder(height, 0.5 * outer_d, -1.0, segments)
+    inner = m3d.Manifold.cylinder(height + 2.0, 0.5 * inner_d, -1.0, segments).translate([0, 0, -1.0])
+    return (outer - inner).translate([0, 0, z0])
+
+
+def _screw_sites(design: Design) -> dict[str, tuple[list[tuple[float, float]], float, float]]:
+    """Per screw role: xy positions, z of the head face, and direction (+1 up, -1 down)."""
+    p = design.inputs
+    lay = drive.layout(design)
+    out = output_stack(design, lay)
+
+    def ring(count, d, start):
+        return [(0.5 * d * math.cos(math.radians(start + 360.0 * k / count)),
+                 0.5 * d * math.sin(math.radians(start + 360.0 * k / count))) for k in range(count)]
+
+    nema = 0.5 * drive.NEMA17_BOLT_SQUARE
+    return {
+        "housing": (ring(p["housing_bolts"], lay.housing_bolt_circle, 30.0), 0.0, +1.0),
+        "end cover": (ring(p["cover_bolts"], out.cover_bolt_circle, 0.0), out.z_top + p["cover_thickness"], -1.0),
+        "output flange": (ring(p["output_bolts"], lay.bolt_circle, 0.0), out.z_diaphragm - p["diaphragm"], +1.0),
+        "motor": ([(sx * nema, sy * nema) for sx in (-1, 1) for sy in (-1, 1)], p["mount_thickness"], -1.0),
+    }
+
+
+def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> FitReport:
+    """Run every check on rendered meshes ``{part: (vertices, faces)}`` in print orientation."""
+    p = design.inputs
+    lay = drive.layout(design)
+    out = output_stack(design, lay)
+    where = drive.placements(design, lay)
+    solids = {name: place(manifold(*meshes[name]), where[name]) for name in drive.PART_NAMES}
+    b = out.bearing
+    bearing_outer = _ring(0.5 * (b.bore + b.od), b.od, out.z_bearing, b.width)
+    bearing_inner = _ring(b.bore, 0.5 * (b.bore + b.od), out.z_bearing, b.width)
+    problems: list[str] = []
+
+    collisions = []
+    names = list(solids)
+    bodies = dict(solids, output_bearing_outer_ring=bearing_outer, output_bearing_inner_ring=bearing_inner)
+    keys = list(bodies)
+    for i, a in enumerate(keys):
+        for bname in keys[i + 1:]:
+            if frozenset({a, bname}) in INTENDED:
+                continue
+            v = (bodies[a] ^ bodies[bname]).volume()
+            if v > COLLISION_MM3:
+                collisions.append((a, bname, v))
+                problems.append(f"{a} and {bname} overlap by {v:.3f} mm^3")
+
+    contacts = []
+    for lower, upper in (("motor_mount", "circular_spline"), ("circular_spline", "housing"),
+                         ("housing", "end_cover"), ("flex_spline", "output_flange"),
+                         ("housing", "output_bearing_outer_ring"), ("output_bearing_outer_ring", "end_cover"),
+                         ("output_flange", "output_bearing_inner_ring")):
+        moved = bodies[upper].translate([0, 0, -NUDGE])
+        touching = (bodies[lower] ^ moved).volume() > COLLISION_MM3
+        contacts.append((lower, upper, touching))
+        if not touching:
+            problems.append(f"{upper} does not sit on {lower} (gap over {NUDGE} mm)")
+
+    screw_rows = []
+    for s in bom.screws(design):
+        sites, z_head, direction = _screw_sites(design)[s.role]
+        for x, y in sites:
+            z0 = z_head if direction > 0 else z_head - s.length
+            shank = m3d.Manifold.cylinder(s.length, 0.5 * SHANK_D, -1.0, 24).translate([x, y, z0])
+            probe = (m3d.Manifold.cylinder(s.length, PROBE[1], -1.0, 48)
+                     - m3d.Manifold.cylinder(s.length + 2, PROBE[0], -1.0, 48).translate([0, 0, -1])
+                     ).translate([x, y, z0])
+            head_z = z_head - M3H if direction > 0 else z_head
+            head = m3d.Manifold.cylinder(M3H, 0.5 * bom.M3_HEAD[0], -1.0, 24).translate([x, y, head_z])
+            blocked = [n for n in s.through if (solids[n] ^ shank).volume() > COLLISION_MM3]
+            head_hits = [n for n in names if (solids[n] ^ head).volume() > COLLISION_MM3]
+            if s.into == "motor":
+                engaged = s.length - s.clamp  # the motor's own thread, not modelled
+            else:
+                area = math.pi * (PROBE[1] ** 2 - PROBE[0] ** 2)
+                engaged = (solids[s.into] ^ probe).volume() / area
+            row = {"role": s.role, "at": [round(x, 3), round(y, 3)], "designation": s.designation,
+                   "blocked_by": blocked, "head_hits": head_hits, "engagement_mm": engaged}
+            screw_rows.append(row)
+            if blocked:
+                problems.append(f"{s.role} screw at ({x:.1f}, {y:.1f}) is blocked by {', '.join(blocked)}")
+            if head_hits:
+                problems.append(f"{s.role} screw head at ({x:.1f}, {y:.1f}) hits {', '.join(head_hits)}")
+            if engaged < bom.MIN_ENGAGEMENT - 0.1:
+                problems.append(f"{s.role} screw at ({x:.1f}, {y:.1f}) bites only {engaged:.2f} mm of thread")
+
+    flex_bore = math.pi * 2.0 * lay.wall_in
+    cam = design.cam.offset(lay.cam_offset).perimeter
+    slack = flex_bore - cam if p["bearing"] == "printed" else 0.0
+    if slack < 0:
+        problems.append(f"the cam is {-slack:.3f} mm longer than the flex spline's bore")
+    return FitReport(tuple(collisions), tuple(screw_rows), tuple(contacts), slack, tuple(problems))
+
+
+M3H = bom.M3_HEAD[1]

@@ -1,0 +1,121 @@
+"""Bill of materials: the parts to print (with estimated mass) and the parts to buy,
+screw lengths computed from the real stack-up. Pure; the CLI formats it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..geometry.design import Design
+from ..params.schema import ParamError
+from . import drive, measure
+from .bearings import BEARINGS_618
+from .output import LIP_THICKNESS, MIN_ENGAGEMENT, THREAD_DEPTH, output_stack
+
+#: g/cm^3 of solid printed material.
+DENSITY = {"petg": 1.27, "pla": 1.24, "nylon": 1.14, "tpu": 1.21}
+#: Stocked lengths of M3 socket-head and grub screws (ISO 4762 / ISO 4026), mm.
+M3_LENGTHS = (3, 4, 5, 6, 8, 10, 12, 14, 16, 18, 20, 22, 25, 30, 35, 40, 45, 50)
+#: Thread depth of a NEMA 17 motor's M3 holes (typical 4.5 mm).
+NEMA17_THREAD = 4.5
+M3_HEAD = (5.5, 3.0)  # head diameter and height, mm
+
+
+@dataclass(frozen=True)
+class PrintedPart:
+    name: str
+    material: str
+    volume_cm3: float
+    mass_g: float
+
+
+@dataclass(frozen=True)
+class Screw:
+    """``count`` screws of one kind: ``clamp`` mm of parts under the head, ``thread`` mm of
+    hole they may enter; ``engagement`` is what the chosen length gives."""
+
+    role: str
+    designation: str
+    length: float
+    count: int
+    clamp: float
+    thread: float
+    into: str
+    through: tuple[str, ...]
+
+    @property
+    def engagement(self) -> float:
+        return self.length - self.clamp
+
+
+@dataclass(frozen=True)
+class Bought:
+    item: str
+    count: int
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class Bom:
+    printed: tuple[PrintedPart, ...]
+    screws: tuple[Screw, ...]
+    bought: tuple[Bought, ...]
+
+
+def screw_length(role: str, clamp: float, thread: float) -> float:
+    """The longest stocked M3 length that fits the hole, with at least MIN_ENGAGEMENT of thread."""
+    fitting = [L for L in M3_LENGTHS if clamp + MIN_ENGAGEMENT <= L <= clamp + thread]
+    if not fitting:
+        raise ParamError(role, f"no stocked M3 length gives {MIN_ENGAGEMENT:g} mm of thread through "
+                         f"{clamp:.1f} mm into a {thread:.1f} mm hole")
+    return float(max(fitting))
+
+
+def screws(design: Design) -> tuple[Screw, ...]:
+    """Every screw of the actuator, from the stack-up of the parts."""
+    p = design.inputs
+    lay = drive.layout(design)
+    out = output_stack(design, lay)
+    cs_height = p["head_clearance"] + p["band_width"]
+
+    def make(role, clamp, thread, count, into, through, param):
+        return Screw(role, "", screw_length(param, clamp, thread), count, clamp, thread, into, through)
+
+    rows = [
+        make("housing", p["mount_thickness"] + cs_height, THREAD_DEPTH - 0.5, p["housing_bolts"], "housing",
+             ("motor_mount", "circular_spline"), "housing_bolts"),
+        make("end cover", p["cover_thickness"], out.bearing.width + LIP_THICKNESS - 0.5, p["cover_bolts"],
+             "housing", ("end_cover",), "cover_thickness"),
+        make("output flange", p["diaphragm"], p["flange_thickness"], p["output_bolts"], "output_flange",
+             ("flex_spline",), "flange_thickness"),
+        make("motor", p["mount_thickness"], NEMA17_THREAD, 4, "motor", ("motor_mount",), "mount_thickness"),
+    ]
+    return tuple(Screw(s.role, f"M3x{s.length:g} socket head (ISO 4762)", s.length, s.count, s.clamp,
+                       s.thread, s.into, s.through) for s in rows)
+
+
+def bill_of_materials(design: Design) -> Bom:
+    """Printed parts with solid mass from the predicted (= rendered) volume, and the bought parts."""
+    p = design.inputs
+    lay, parts = drive.build_parts(design)
+    out = output_stack(design, lay)
+    printed = []
+    for part in parts:
+        material = p["material"] if part.name == "flex_spline" else "petg"
+        volume = measure.predict(part, p["fn"]).volume / 1000.0
+        printed.append(PrintedPart(part.name, material, volume, volume * DENSITY[material]))
+    bought = [Bought(f"ball bearing {out.bearing.name} ({out.bearing.bore:g}x{out.bearing.od:g}x"
+                     f"{out.bearing.width:g} mm)", 1, "output bearing")]
+    if p["bearing"] != "printed":
+        b = BEARINGS_618[p["bearing"]]
+        bought.append(Bought(f"ball bearing {b.name} ({b.bore:g}x{b.od:g}x{b.width:g} mm)", 1,
+                             "wave-generator bearing, deformed onto the cam"))
+    if p["set_screw"] > 0:
+        bought.append(Bought("M3x6 grub screw (ISO 4026)", 1,
+                             "wave-generator set screw; drive it down its radial hole with a long 1.5 mm key"))
+    shaft_reach = lay.band_z + p["band_width"]
+    bought.append(Bought(f"NEMA 17 stepper motor, {p['shaft_diameter']:g} mm shaft", 1,
+                         f"shaft at least {shaft_reach:.0f} mm long from the mounting face"))
+    if p["bearing"] == "printed":
+        bought.append(Bought("grease (PTFE or silicone)", 1, "between cam and flex spline"))
+    return Bom(tuple(printed), screws(design), tuple(bought))

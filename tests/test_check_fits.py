@@ -1,0 +1,91 @@
+"""Assembly fit checks on rendered meshes, and the bill of materials against the parts."""
+
+import math
+
+import pytest
+import trimesh
+
+from conftest import EXAMPLES
+from fourarc.build import generate_files
+from fourarc.check import fit_check
+from fourarc.geometry.design import Design
+from fourarc.params.config import resolve
+from fourarc.params.schema import ParamError, validate
+from fourarc.parts import bom, drive
+from fourarc.parts.output import MIN_ENGAGEMENT, output_stack
+from fourarc.render import export
+
+
+def rendered(design, tmp_path):
+    for name, text in generate_files(design, "x").items():
+        (tmp_path / name).write_text(text)
+    meshes = {}
+    for part in drive.PART_NAMES:
+        mesh = trimesh.load(export(tmp_path / f"{part}.scad", tmp_path / f"{part}.stl").path, force="mesh")
+        meshes[part] = (mesh.vertices, mesh.faces)
+    return meshes
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+def test_every_example_assembles_without_collisions(path, tmp_path):
+    design = Design(resolve(path))
+    report = fit_check(design, rendered(design, tmp_path))
+    assert report.ok, report.problems
+    assert not report.collisions
+    assert all(touching for _, _, touching in report.contacts)
+    assert len(report.screws) == sum(s.count for s in bom.screws(design))
+    assert min(r["engagement_mm"] for r in report.screws) >= MIN_ENGAGEMENT - 0.1
+    assert report.cam_slack_mm == pytest.approx(2 * math.pi * design.inputs["clearance"], abs=1e-6)
+
+
+def test_a_collision_is_found_and_measured(tmp_path):
+    design = Design(validate({}))
+    meshes = rendered(design, tmp_path)
+    # swap in a motor mount 3 mm thicker than the stack-up assumes: it runs into the circular spline
+    thick = Design(validate({"mount_thickness": 8.0}))
+    for name, text in generate_files(thick, "x").items():
+        (tmp_path / f"thick_{name}").write_text(text)
+    mesh = trimesh.load(export(tmp_path / "thick_motor_mount.scad", tmp_path / "thick.stl").path, force="mesh")
+    meshes["motor_mount"] = (mesh.vertices, mesh.faces)
+    report = fit_check(design, meshes)
+    assert not report.ok
+    hit = {frozenset(c[:2]): c[2] for c in report.collisions}
+    overlap = hit[frozenset({"motor_mount", "circular_spline"})]
+    # 3 mm of the circular spline's flange ring (outside the teeth) lies inside the thicker plate
+    assert overlap > 1000.0
+    assert any("blocked" in p or "overlap" in p for p in report.problems)
+
+
+def test_screw_lengths_follow_the_stack_up():
+    design = Design(validate({}))
+    rows = {s.role: s for s in bom.screws(design)}
+    p = design.inputs
+    housing = rows["housing"]
+    assert housing.clamp == p["mount_thickness"] + p["head_clearance"] + p["band_width"]
+    assert MIN_ENGAGEMENT <= housing.engagement <= 7.5
+    assert rows["output flange"].length == 8.0          # 3 mm diaphragm + 5 mm flange
+    assert rows["motor"].length == 8.0                  # 5 mm plate + NEMA 17 thread
+    assert all(s.length in bom.M3_LENGTHS for s in rows.values())
+    with pytest.raises(ParamError, match="flange_thickness"):
+        bom.screws(Design(validate({"flange_thickness": 2.0, "diaphragm": 4.0})))
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+def test_bom_covers_every_part_hole_and_seat(path):
+    design = Design(resolve(path))
+    b = bom.bill_of_materials(design)
+    assert [p.name for p in b.printed] == list(drive.PART_NAMES)
+    for part in b.printed:
+        assert part.mass_g == pytest.approx(part.volume_cm3 * bom.DENSITY[part.material])
+    p = design.inputs
+    counts = {s.role: s.count for s in b.screws}
+    assert counts == {"housing": p["housing_bolts"], "end cover": p["cover_bolts"],
+                      "output flange": p["output_bolts"], "motor": 4}
+    lay = drive.layout(design)
+    out = output_stack(design, lay)
+    assert any(out.bearing.name in item.item for item in b.bought)   # the seat has its bearing
+
+
+def test_bearing_wave_generator_is_bought():
+    b = bom.bill_of_materials(Design(validate({"bearing": "61814", "df": 91.0})))
+    assert any("61814" in item.item for item in b.bought)
