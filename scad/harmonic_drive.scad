@@ -101,12 +101,16 @@ mount_bolt_hole = 3.4; // [1:0.1:12]
 tap_hole = 2.9; // [2:0.05:3.2]
 
 /* [Output] */
-// output bearing between housing and output flange (auto: largest 618xx that fits)
-output_bearing = "auto"; // [auto, 61804, 61805, 61806, 61807, 61808, 61809, 61810, 61811, 61812, 61813, 61814, 61815, 61816, 61818, 61820]
+// output bearing (auto: largest 618xx that fits; bb6: printed split race of 6 mm BBs)
+output_bearing = "auto"; // [auto, bb6, 61804, 61805, 61806, 61807, 61808, 61809, 61810, 61811, 61812, 61813, 61814, 61815, 61816, 61818, 61820]
+// balls of the printed race (bb6: 6 mm airsoft BBs) [mm]
+ball_diameter = 5.95; // [3:0.05:12]
+// radial play of the balls in the printed race grooves [mm]
+race_clearance = 0.1; // [0:0.01:0.5]
 // radial clearance of printed bearing seats [mm]
 bearing_fit = 0.05; // [0:0.01:0.5]
 // output flange disc on the diaphragm [mm]
-flange_thickness = 4; // [2:0.5:20]
+flange_thickness = 5; // [2:0.5:20]
 // end cover clamping the output bearing [mm]
 cover_thickness = 4; // [2:0.5:20]
 // screws holding the end cover
@@ -167,6 +171,8 @@ design = fourarc_design([
     ["mount_bolt_hole", mount_bolt_hole],
     ["tap_hole", tap_hole],
     ["output_bearing", output_bearing],
+    ["ball_diameter", ball_diameter],
+    ["race_clearance", race_clearance],
     ["bearing_fit", bearing_fit],
     ["flange_thickness", flange_thickness],
     ["cover_thickness", cover_thickness],

@@ -1,0 +1,98 @@
+"""The native library refuses what the Python side refuses, with an assert naming the parameter.
+
+Each case renders scad/harmonic_drive.scad headless with -D overrides; OpenSCAD
+must exit 1 with "Assertion ... failed" and a message starting with the
+parameter's name, and the Python side must raise ParamError for that same
+parameter.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+from native_driver import ENTRY, LIBRARY, run
+
+from fourarc.geometry.design import Design
+from fourarc.params.config import resolve
+from fourarc.params.schema import ParamError
+from fourarc.parts import drive
+
+#: (overrides as OpenSCAD literals, the parameter both sides must name, a word of the message)
+CASES = [
+    ({"zc": "80"}, "zc", "must exceed zf"),
+    ({"zc": "81"}, "zc", "multiple of 2"),
+    ({"zc": "82.5"}, "zc", "whole number"),
+    ({"zc": "500"}, "zc", "above the maximum"),
+    ({"df": "5"}, "df", "below the minimum"),
+    ({"lambda": "0.97"}, "lambda", "must exceed 1"),
+    ({"zc": "24", "zf": "18", "lambda": "1.1"}, "lambda", "too large"),
+    ({"tooth": '"helical"'}, "tooth", "not one of"),
+    ({"material": '"steel"'}, "material", "not one of"),
+    ({"wall": "0.1"}, "wall", "below the minimum"),
+    ({"h": "0.6"}, "h", "inside the wall"),
+    ({"tooth": '"cycloid"', "rolling_radius": "0.1"}, "rolling_radius", "cannot reach"),
+    ({"addendum": "1.5", "dedendum": "0.4", "h": "3", "pressure_angle": "30"}, "addendum_flex", "point"),
+    ({"dedendum_circular": "2"}, "dedendum_circular", "close to a point"),
+    ({"centre_hole": "88", "output_bolts": "0"}, "centre_hole", "wider than the flex bore"),
+    ({"output_bolt_circle": "14"}, "output_bolt_circle", "reach the centre hole"),
+    ({"output_bolt_circle": "86"}, "output_bolt_circle", "reach the wall"),
+    ({"output_bolts": "24", "output_bolt_hole": "7"}, "output_bolts", "do not fit"),
+    ({"bearing": '"61804"'}, "df", "needs df"),
+    ({"shaft_diameter": "30", "df": "36"}, "shaft_diameter", "leaves under 3 mm"),
+    ({"housing_bolt_hole": "9"}, "housing_bolt_hole", "does not fit"),
+    ({"cup_length": "12"}, "cup_length", "no wall"),
+    ({"set_screw": "8.5"}, "set_screw", "above the maximum"),
+]
+
+
+def _python_value(text: str):
+    return text.strip('"') if text.startswith('"') else (float(text) if "." in text else int(text))
+
+
+def _native(overrides: dict[str, str], part: str = "flex_spline"):
+    defines = [arg for k, v in overrides.items() for arg in ("-D", f"{k}={v}")]
+    return run(["-q", "--export-format", "binstl", *defines, "-D", f'part="{part}"', "-o", "/dev/null", str(ENTRY)])
+
+
+@pytest.fixture(scope="module")
+def native_results():
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return list(pool.map(lambda case: _native(case[0]), CASES))
+
+
+@pytest.mark.parametrize("k", range(len(CASES)), ids=[c[1] + ":" + ",".join(c[0]) for c in CASES])
+def test_bad_parameter_stops_with_a_message_naming_it(native_results, k):
+    overrides, param, words = CASES[k]
+    proc = native_results[k]
+    assert proc.returncode == 1, f"{overrides}: OpenSCAD accepted it"
+    line = next((ln for ln in proc.stderr.splitlines() if "Assertion" in ln), "")
+    assert "failed" in line, proc.stderr[-500:]
+    message = line.split("failed: ", 1)[1].strip('"')
+    assert message.startswith(f"{param}: ") and words in message, message
+    # the Python side refuses the same input, naming the same parameter
+    with pytest.raises(ParamError) as err:
+        drive.layout(Design(resolve(None, {k2: _python_value(v) for k2, v in overrides.items()})))
+    assert err.value.param == param, f"python names {err.value.param!r}: {err.value}"
+
+
+def test_good_defaults_render(tmp_path):
+    """The default design renders (the cases above fail for their override, not for the defaults)."""
+    out = tmp_path / "flex.stl"
+    proc = run(["-q", "--hardwarnings", "--export-format", "binstl", "-D", 'part="flex_spline"', "-o", str(out),
+                str(ENTRY)])
+    assert proc.returncode == 0 and out.stat().st_size > 0, proc.stderr[-500:]
+
+
+def test_unknown_part_and_unknown_parameter(tmp_path):
+    proc = _native({}, part="gearbox")
+    assert proc.returncode == 1 and 'part: "gearbox" is not one of' in proc.stderr
+    scad = tmp_path / "bad_name.scad"
+    scad.write_text(f'use <{LIBRARY}>\nfourarc_flex_spline(fourarc_design([["zcc", 74]]));\n', encoding="utf-8")
+    proc = run(["-q", "-o", str(tmp_path / "x.stl"), str(scad)])
+    assert proc.returncode == 1 and "zcc: unknown parameter" in proc.stderr
+
+
+def test_conjugate_circular_spline_is_refused_natively():
+    proc = _native({"tooth": '"conjugate"'}, part="circular_spline")
+    assert proc.returncode == 1 and "tooth: a conjugate circular spline is cut by the Python generator" in proc.stderr

@@ -1,0 +1,120 @@
+"""The generated native files are up to date with the schema and examples/, and a preset
+renders headless through -p/-P (with the name checked, since OpenSCAD ignores unknown ones)."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import subprocess
+import sys
+
+import pytest
+import trimesh
+from conftest import EXAMPLES
+from native_driver import ENTRY, PRESETS, ROOT, VECTORS
+
+from fourarc.emit import customizer
+from fourarc.geometry.design import Design
+from fourarc.params.config import DEFAULT_DESIGN, resolve
+from fourarc.params.schema import PARAMS
+from fourarc.parts import drive
+from fourarc.parts.mesh import mesh_volume
+
+HINT = "run `fourarc scad generate` (or .venv/bin/python -m fourarc.cli scad generate)"
+
+
+def _close(a, b, path="") -> list[str]:
+    """Differences between two JSON trees; floats to 1e-12 relative (numpy builds may differ in the last bit)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        if a.keys() != b.keys():
+            return [f"{path}: keys {sorted(set(a) ^ set(b))}"]
+        return [d for k in a for d in _close(a[k], b[k], f"{path}/{k}")]
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return [f"{path}: length {len(a)} != {len(b)}"]
+        return [d for k, (x, y) in enumerate(zip(a, b)) for d in _close(x, y, f"{path}[{k}]")]
+    if isinstance(a, float) or isinstance(b, float):
+        ok = isinstance(a, (int, float)) and isinstance(b, (int, float)) and math.isclose(a, b, rel_tol=1e-12,
+                                                                                           abs_tol=1e-12)
+        return [] if ok else [f"{path}: {a!r} != {b!r}"]
+    return [] if a == b else [f"{path}: {a!r} != {b!r}"]
+
+
+def test_generated_files_are_up_to_date():
+    for path, text in customizer.generated_files(ROOT).items():
+        assert path.is_file(), f"{path} is missing; {HINT}"
+        on_disk = path.read_text(encoding="utf-8")
+        if path == VECTORS:
+            diffs = _close(json.loads(on_disk), json.loads(text))
+            assert not diffs, f"{path.name} is out of date ({diffs[:3]}); {HINT}"
+        else:
+            assert on_disk == text, f"{path.relative_to(ROOT)} is out of date; {HINT}"
+
+
+def test_entry_declares_every_schema_parameter_once_by_its_name():
+    text = ENTRY.read_text(encoding="utf-8")
+    assert "include <fourarc.scad>" in text
+    for p in PARAMS:
+        assert len(re.findall(rf"^{re.escape(p.name)} = .*;", text, flags=re.M)) == 1, p.name
+        assert f'["{p.name}", {p.name}]' in text, f"{p.name} is not passed to fourarc_design"
+    for group in {p.group for p in PARAMS}:
+        assert f"/* [{group}] */" in text
+    assert re.search(r'^part = "all"; // \[all, wave_generator, flex_spline, circular_spline, motor_mount, assembly\]$',
+                     text, flags=re.M)
+    assert re.search(r'^tooth = "involute"; // \[involute, cycloid', text, flags=re.M)
+    assert re.search(r"^zc = 82; // \[20:1:400\]$", text, flags=re.M)
+
+
+def test_presets_are_the_examples():
+    data = json.loads(PRESETS.read_text(encoding="utf-8"))
+    assert data["fileFormatVersion"] == "1"
+    sets = data["parameterSets"]
+    assert sorted(sets) == sorted(p.stem for p in EXAMPLES)
+    for config in EXAMPLES:
+        values = resolve(config).as_dict()
+        preset = sets[config.stem]
+        assert "part" not in preset  # a preset's part would override -D part=... (checked on 2021.01)
+        assert set(preset) == {p.name for p in PARAMS}
+        for p in PARAMS:
+            v = values[p.name]
+            if v is None:
+                assert float(preset[p.name]) == p.unset_scad
+            elif isinstance(v, str):
+                assert preset[p.name] == v
+            else:
+                assert float(preset[p.name]) == v, p.name
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "fourarc.cli", "scad", "--root", str(ROOT), *args],
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_preset_renders_headless_via_cli(tmp_path):
+    """`fourarc scad render` applies the preset with -p/-P: the flex spline is that example's, not the default."""
+    name = next(p.stem for p in EXAMPLES if p.stem != DEFAULT_DESIGN)
+    out = tmp_path / "flex.stl"
+    proc = _cli("render", "--preset", name, "--part", "flex_spline", "-o", str(out))
+    assert proc.returncode == 0, proc.stderr[-800:]
+    mesh = trimesh.load(out)
+    design = Design(resolve(ROOT / "examples" / f"{name}.toml"))
+    body = drive.flex_spline(design, drive.layout(design)).body
+    expected = mesh_volume(body.vertices, body.faces)
+    assert mesh.is_watertight
+    assert mesh.volume == pytest.approx(expected, rel=1e-5)
+    default = Design(resolve(None))
+    dbody = drive.flex_spline(default, drive.layout(default)).body
+    assert abs(mesh_volume(dbody.vertices, dbody.faces) - expected) > 1e-3 * expected  # the preset mattered
+
+
+def test_unknown_preset_is_refused(tmp_path):
+    proc = _cli("render", "--preset", "no_such_design", "-o", str(tmp_path / "x.stl"))
+    assert proc.returncode == 2
+    assert "no parameter set 'no_such_design'" in proc.stderr and DEFAULT_DESIGN in proc.stderr
+    assert not (tmp_path / "x.stl").exists()
+
+
+def test_presets_listing():
+    proc = _cli("presets")
+    assert proc.returncode == 0 and sorted(proc.stdout.split()) == sorted(p.stem for p in EXAMPLES)
