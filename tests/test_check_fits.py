@@ -89,3 +89,18 @@ def test_bom_covers_every_part_hole_and_seat(path):
 def test_bearing_wave_generator_is_bought():
     b = bom.bill_of_materials(Design(validate({"bearing": "61814", "df": 91.0})))
     assert any("61814" in item.item for item in b.bought)
+
+
+def test_printed_ball_race_assembles_and_holds_its_balls(tmp_path):
+    design = Design(validate({"output_bearing": "bb6"}))
+    report = fit_check(design, rendered(design, tmp_path))
+    assert report.ok, report.problems
+    ball_contacts = {lower for lower, upper, ok in report.contacts if upper == "balls" and ok}
+    assert ball_contacts == {"output_flange", "housing", "end_cover"}
+    race = output_stack(design, drive.layout(design)).race
+    # the balls fit round their circle, and the split race keeps them: the gap between
+    # hub and outer race at the split plane is narrower than a ball
+    assert race.count * race.ball < math.pi * race.pitch_d
+    assert race.outer_r - race.hub_r < race.ball
+    items = {b.item: b.count for b in bom.bill_of_materials(design).bought}
+    assert items[f"{race.ball:g} mm balls (6 mm airsoft BBs)"] == race.count

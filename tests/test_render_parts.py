@@ -16,6 +16,7 @@ VARIANTS = {
     "bearing_61814": dict(bearing="61814", df=91.0),
     "round_shaft": dict(shaft="round", set_screw=0.0),
     "keyed_shaft": dict(shaft="keyed", shaft_diameter=8.0),
+    "bb6_race": dict(output_bearing="bb6"),
 }
 
 

@@ -66,6 +66,26 @@ def _ring(inner_d: float, outer_d: float, z0: float, height: float, segments: in
     return (outer - inner).translate([0, 0, z0])
 
 
+def _balls(race, extra: float = 0.0) -> m3d.Manifold:
+    balls = []
+    for k in range(race.count):
+        a = 2.0 * math.pi * k / race.count
+        balls.append(m3d.Manifold.sphere(0.5 * race.ball + extra, 48).translate(
+            [0.5 * race.pitch_d * math.cos(a), 0.5 * race.pitch_d * math.sin(a), race.z_centre]))
+    return m3d.Manifold.batch_boolean(balls, m3d.OpType.Add)
+
+
+def _bought_solids(out) -> tuple[dict[str, m3d.Manifold], tuple[tuple[str, str], ...]]:
+    """The output bearing's rings (or the race's balls), and which of them should sit on what."""
+    if out.race:
+        return {"balls": _balls(out.race)}, ()
+    b = out.bearing
+    rings = {"output_bearing_outer_ring": _ring(0.5 * (b.bore + b.od), b.od, out.z_bearing, b.width),
+             "output_bearing_inner_ring": _ring(b.bore, 0.5 * (b.bore + b.od), out.z_bearing, b.width)}
+    return rings, (("housing", "output_bearing_outer_ring"), ("output_bearing_outer_ring", "end_cover"),
+                   ("output_flange", "output_bearing_inner_ring"))
+
+
 def _screw_sites(design: Design) -> dict[str, tuple[list[tuple[float, float]], float, float]]:
     """Per screw role: xy positions, z of the head face, and direction (+1 up, -1 down)."""
     p = design.inputs
@@ -79,7 +99,7 @@ def _screw_sites(design: Design) -> dict[str, tuple[list[tuple[float, float]], f
     nema = 0.5 * drive.NEMA17_BOLT_SQUARE
     return {
         "housing": (ring(p["housing_bolts"], lay.housing_bolt_circle, 30.0), 0.0, +1.0),
-        "end cover": (ring(p["cover_bolts"], out.cover_bolt_circle, 0.0), out.z_top + p["cover_thickness"], -1.0),
+        "end cover": (ring(p["cover_bolts"], out.cover_bolt_circle, 0.0), out.z_cover_top, -1.0),
         "output flange": (ring(p["output_bolts"], lay.bolt_circle, 0.0), out.z_diaphragm - p["diaphragm"], +1.0),
         "motor": ([(sx * nema, sy * nema) for sx in (-1, 1) for sy in (-1, 1)], p["mount_thickness"], -1.0),
     }
@@ -92,14 +112,12 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
     out = output_stack(design, lay)
     where = drive.placements(design, lay)
     solids = {name: place(manifold(*meshes[name]), where[name]) for name in drive.PART_NAMES}
-    b = out.bearing
-    bearing_outer = _ring(0.5 * (b.bore + b.od), b.od, out.z_bearing, b.width)
-    bearing_inner = _ring(b.bore, 0.5 * (b.bore + b.od), out.z_bearing, b.width)
+    bought, stacked = _bought_solids(out)
     problems: list[str] = []
 
     collisions = []
     names = list(solids)
-    bodies = dict(solids, output_bearing_outer_ring=bearing_outer, output_bearing_inner_ring=bearing_inner)
+    bodies = dict(solids, **bought)
     keys = list(bodies)
     for i, a in enumerate(keys):
         for bname in keys[i + 1:]:
@@ -112,14 +130,20 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
 
     contacts = []
     for lower, upper in (("motor_mount", "circular_spline"), ("circular_spline", "housing"),
-                         ("housing", "end_cover"), ("flex_spline", "output_flange"),
-                         ("housing", "output_bearing_outer_ring"), ("output_bearing_outer_ring", "end_cover"),
-                         ("output_flange", "output_bearing_inner_ring")):
+                         ("housing", "end_cover"), ("flex_spline", "output_flange"), *stacked):
         moved = bodies[upper].translate([0, 0, -NUDGE])
         touching = (bodies[lower] ^ moved).volume() > COLLISION_MM3
         contacts.append((lower, upper, touching))
         if not touching:
             problems.append(f"{upper} does not sit on {lower} (gap over {NUDGE} mm)")
+    if out.race:
+        # each ball, grown by the race's play, must reach both grooves of its race
+        grown = _balls(out.race, extra=out.race.groove_r - 0.5 * out.race.ball + 0.02)
+        for part in ("output_flange", "housing", "end_cover"):
+            touching = (solids[part] ^ grown).volume() > COLLISION_MM3
+            contacts.append((part, "balls", touching))
+            if not touching:
+                problems.append(f"the balls do not run in the {part}'s groove")
 
     screw_rows = []
     for s in bom.screws(design):

@@ -10,7 +10,7 @@ from ..geometry.design import Design
 from ..params.schema import ParamError
 from . import drive, measure
 from .bearings import BEARINGS_618
-from .output import LIP_THICKNESS, MIN_ENGAGEMENT, THREAD_DEPTH, output_stack
+from .output import MIN_ENGAGEMENT, THREAD_DEPTH, cover_thread_depth, output_stack
 
 #: g/cm^3 of solid printed material.
 DENSITY = {"petg": 1.27, "pla": 1.24, "nylon": 1.14, "tpu": 1.21}
@@ -84,7 +84,7 @@ def screws(design: Design) -> tuple[Screw, ...]:
     rows = [
         make("housing", p["mount_thickness"] + cs_height, THREAD_DEPTH - 0.5, p["housing_bolts"], "housing",
              ("motor_mount", "circular_spline"), "housing_bolts"),
-        make("end cover", p["cover_thickness"], out.bearing.width + LIP_THICKNESS - 0.5, p["cover_bolts"],
+        make("end cover", out.z_cover_top - out.z_top, cover_thread_depth(out) - 0.5, p["cover_bolts"],
              "housing", ("end_cover",), "cover_thickness"),
         make("output flange", p["diaphragm"], p["flange_thickness"], p["output_bolts"], "output_flange",
              ("flex_spline",), "flange_thickness"),
@@ -104,8 +104,12 @@ def bill_of_materials(design: Design) -> Bom:
         material = p["material"] if part.name == "flex_spline" else "petg"
         volume = measure.predict(part, p["fn"]).volume / 1000.0
         printed.append(PrintedPart(part.name, material, volume, volume * DENSITY[material]))
-    bought = [Bought(f"ball bearing {out.bearing.name} ({out.bearing.bore:g}x{out.bearing.od:g}x"
-                     f"{out.bearing.width:g} mm)", 1, "output bearing")]
+    if out.bearing:
+        bought = [Bought(f"ball bearing {out.bearing.name} ({out.bearing.bore:g}x{out.bearing.od:g}x"
+                         f"{out.bearing.width:g} mm)", 1, "output bearing")]
+    else:
+        bought = [Bought(f"{out.race.ball:g} mm balls (6 mm airsoft BBs)", out.race.count,
+                         f"printed output race on a {out.race.pitch_d:.1f} mm pitch circle; grease them")]
     if p["bearing"] != "printed":
         b = BEARINGS_618[p["bearing"]]
         bought.append(Bought(f"ball bearing {b.name} ({b.bore:g}x{b.od:g}x{b.width:g} mm)", 1,
