@@ -189,7 +189,10 @@ def defaults() -> dict[str, Any]:
 def nearest_name(name: str) -> str | None:
     import difflib
 
-    found = difflib.get_close_matches(name, list(BY_NAME), n=1, cutoff=0.5)
+    lowered = name.lower().replace("-", "_")
+    if lowered in BY_NAME:
+        return lowered
+    found = difflib.get_close_matches(lowered, list(BY_NAME), n=1, cutoff=0.5)
     return found[0] if found else None
 
 
@@ -262,6 +265,9 @@ def check_rules(values: Mapping[str, Any]) -> None:
     diff = zc - zf
     if diff % 2:
         raise ParamError("zc", f"zc - zf = {diff} must be a positive multiple of 2 (two-lobe wave generator)")
+    if diff > 4:
+        raise ParamError("zc", f"zc - zf = {diff}: a two-lobe drive takes 2 or 4 (more deforms the flex spline "
+                         "by several modules)")
     if lam * zc / zf <= 1.0:
         raise ParamError("lambda", f"lambda * zc / zf = {lam * zc / zf:.6g} must exceed 1 "
                          "(no radial deformation otherwise, eq 3)")

@@ -1,0 +1,94 @@
+"""The whole pipeline over random designs: build, render every part headless in OpenSCAD
+2021.01 with --hardwarnings, and require watertight single bodies whose volume and bounding
+box match the design's prediction.
+
+A fixed seed in CI (FOURARC_SWEEP designs, default 30); set FOURARC_SWEEP=300 for more.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from fourarc.build import generate_files
+from fourarc.geometry.design import Design
+from fourarc.params.schema import ParamError, validate
+from fourarc.parts import drive, measure
+from fourarc.parts.bearings import BEARINGS_618
+from stl import render_stl
+
+SWEEP = int(os.environ.get("FOURARC_SWEEP", "30"))
+TOOTH_FORMS = ("involute", "cycloid", "conjugate")
+
+
+def _h_for_root(df: float, zc: int, zf: int, lam: float, wall: float, ded: float) -> float:
+    """The offset h that puts the flex root 0.1 mm above the wall (eq 19 is linear in h)."""
+    from fourarc.geometry import cam as C
+
+    cam = C.four_arc_cam(df, zc, zf, lam)
+    zt, _ = C.equivalent_teeth(zf, cam)
+    # root = h - ded * mt = h - ded * 2 (R0 + h) / Zt  >=  wall/2 + 0.1
+    return (0.5 * wall + 0.1 + 2.0 * ded * cam.R0 / zt) / (1.0 - 2.0 * ded / zt)
+
+
+@st.composite
+def designs(draw):
+    """Random designs across the schema's ranges, with the part sizes a maker would scale with df."""
+    zf = draw(st.integers(40, 200))
+    zc = zf + draw(st.sampled_from([2, 4]))
+    wall = draw(st.floats(0.8, 1.6))
+    bearing = draw(st.sampled_from(["printed", "printed", "61808", "61812", "61816"]))
+    if bearing == "printed":
+        df = draw(st.floats(max(30.0, 0.45 * zf), 200.0))  # module of at least ~0.4 mm
+    else:
+        df = BEARINGS_618[bearing].od + wall
+        zf = min(zf, int(2.2 * df) // 2 * 2)
+        zc = zf + draw(st.sampled_from([2, 4]))
+    lam = draw(st.floats(0.98, 1.02))
+    if lam * zc / zf <= 1.002:
+        lam = 1.002 * zf / zc
+    tooth = draw(st.sampled_from(TOOTH_FORMS))
+    addendum = draw(st.floats(0.4, 0.7))
+    dedendum = addendum + draw(st.floats(0.1, 0.3))
+    h = _h_for_root(df, zc, zf, lam, wall, dedendum)
+    band = float(np.clip(0.12 * df, 6.0, 20.0))
+    if bearing != "printed":
+        band = max(band, BEARINGS_618[bearing].width + 1.0)
+    return {
+        "zc": zc, "zf": zf, "lambda": lam, "df": df, "h": round(h, 3), "wall": wall,
+        "tooth": tooth, "flex_tooth": draw(st.sampled_from(["involute", "cycloid"])),
+        "addendum": addendum, "dedendum": dedendum, "rolling_radius": 0.5 * max(addendum, dedendum) + 0.02,
+        "pressure_angle": draw(st.sampled_from([20.0, 25.0])), "bearing": bearing, "band_width": band,
+        "centre_hole": round(0.06 * df, 1), "output_bolt_circle": round(0.6 * (df - wall), 1),
+        "output_bearing": "bb6" if df < 70 else draw(st.sampled_from(["auto", "bb6"])),
+        "shaft": draw(st.sampled_from(["d_flat", "round", "keyed"])),
+        "fn": draw(st.sampled_from([48, 64, 96])),
+    }
+
+
+@settings(max_examples=SWEEP, derandomize=True, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(values=designs())
+def test_random_designs_build_and_render(values, tmp_path_factory):
+    design = Design(validate(values))
+    try:
+        design.flex_tooth, design.circular_space  # noqa: B018
+    except ParamError as err:  # a tooth form that cannot exist (pointed, crossing flanks) is rejected
+        assume(err.param.startswith(("addendum", "dedendum", "rolling")) is False)
+    folder = tmp_path_factory.mktemp("sweep")
+    for name, text in generate_files(design, "sweep").items():
+        (folder / name).write_text(text)
+    _, parts = drive.build_parts(design)
+    fn = design.inputs["fn"]
+    for part in parts:
+        mesh = render_stl(folder / f"{part.name}.scad", folder)
+        assert mesh.is_watertight and mesh.is_winding_consistent, (part.name, values)
+        assert mesh.body_count == 1, (part.name, values)
+        pred = measure.predict(part, fn)
+        assert mesh.volume == pytest.approx(pred.volume, rel=0.01), (part.name, values)
+        span = np.ptp(mesh.bounds, axis=0).max()
+        assert np.allclose(mesh.bounds, [pred.bbox_min, pred.bbox_max], atol=0.01 * span), (part.name, values)
