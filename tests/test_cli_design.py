@@ -45,7 +45,7 @@ def test_config_and_set_and_flags_compose(capsys):
     assert main(["design", "--config", cfg, "--set", "h=1.2", "--pressure-angle", "25", "--json"]) == 0
     obj = json.loads(capsys.readouterr().out)
     assert obj["inputs"]["h"] == 1.2 and obj["inputs"]["pressure_angle"] == 25.0
-    assert obj["inputs"]["tooth"] == "cycloid"
+    assert obj["inputs"]["flex_tooth"] == "cycloid"
 
 
 BAD = [

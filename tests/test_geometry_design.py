@@ -64,7 +64,7 @@ def test_default_example_is_the_schema_defaults():
 def test_paper_example_has_table1_inputs_and_fits():
     data = tomllib.loads((ROOT / "examples" / "paper_table1.toml").read_text())
     assert {k: data[k] for k in TABLE1} == TABLE1
-    assert data["tooth"] == "cycloid"
+    assert data["flex_tooth"] == "cycloid" and data["tooth"] == "conjugate"  # cycloid flex teeth, as the paper
     Design(resolve(ROOT / "examples" / "paper_table1.toml")).check_buildable()
 
 

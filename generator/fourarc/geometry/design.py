@@ -54,10 +54,16 @@ class Design:
         return 0.5 * self.mt * self.inputs["zc"]
 
     # -- teeth ----------------------------------------------------------------
+    @property
+    def flex_form(self) -> str:
+        """Flex tooth form: ``tooth``, or ``flex_tooth`` when the circular spline is conjugate."""
+        p = self.inputs
+        return p["flex_tooth"] if p["tooth"] == "conjugate" else p["tooth"]
+
     def _spec(self, z: float, pitch_radius: float, side: str) -> teeth_mod.SplineTeeth:
         p = self.inputs
         return teeth_mod.SplineTeeth(
-            tooth=p["tooth"], z=z, module=self.mt, pitch_radius=pitch_radius,
+            tooth=self.flex_form, z=z, module=self.mt, pitch_radius=pitch_radius,
             addendum=p.get_or(f"addendum_{side}", "addendum"),
             dedendum=p.get_or(f"dedendum_{side}", "dedendum"),
             shift=p[f"shift_{side}"], pressure_angle_deg=p["pressure_angle"],
@@ -78,6 +84,10 @@ class Design:
 
     @cached_property
     def circular_space(self) -> teeth_mod.ToothForm:
+        if self.inputs["tooth"] == "conjugate":  # generated as the flex teeth's envelope
+            from .conjugate import conjugate_space
+
+            return conjugate_space(self)
         return teeth_mod.internal_space(self.circular_spec)
 
     @property
@@ -100,7 +110,7 @@ class Design:
         p = self.inputs
         m = self.mt
         ded = p.get_or("dedendum_flex", "dedendum")
-        x = p["shift_flex"] if p["tooth"] == "involute" else 0.0
+        x = p["shift_flex"] if self.flex_form == "involute" else 0.0
         h_min = 0.5 * p["wall"] + (ded - x) * m
         ded_max = (p["h"] - 0.5 * p["wall"]) / m + x
         return (f"the flex tooth root lies {-self.root_margin:.3f} mm inside the wall; use "
@@ -158,11 +168,11 @@ class Design:
             "flex_pitch_radius": self.flex_spec.pitch_radius,
             "flex_root_offset": self.flex_root_offset,
             "flex_tip_offset": self.flex_spec.pitch_radius
-            + (self.flex_spec.addendum + (self.flex_spec.shift if p["tooth"] == "involute" else 0.0))
+            + (self.flex_spec.addendum + (self.flex_spec.shift if self.flex_form == "involute" else 0.0))
             * self.mt - self.cam.R0,
             "root_margin": self.root_margin,
         }
-        if p["tooth"] == "involute":
+        if self.flex_form == "involute":
             alpha = math.radians(p["pressure_angle"])
             out["undercut_min_teeth"] = teeth_mod.undercut_min_teeth(
                 self.flex_spec.addendum, self.flex_spec.shift, p["pressure_angle"])

@@ -53,10 +53,36 @@ def circular_outline(design: Design) -> NDArray:
     """Closed outline of the circular spline's toothed bore (nominal), counter-clockwise, mm.
 
     Space 0 is centred on +x; the ring's material lies outside this curve.
+    With tooth = conjugate it is the generated envelope (:mod:`fourarc.geometry.conjugate`).
     """
+    if design.inputs["tooth"] == "conjugate":
+        from .conjugate import bore_outline
+
+        return bore_outline(design)
     space = design.circular_space
     ring = teeth_mod.gear_outline(space.rho, space.ang, design.inputs["zc"])
     return teeth_mod.drop_repeats(ring)
+
+
+def printed_circular_outline(design: Design) -> NDArray:
+    """The circular spline's bore as printed: the nominal bore opened by clearance/2, mm.
+
+    Involute and cycloid: :func:`offset_outline` of :func:`circular_outline` by
+    +clearance/2. Conjugate: the envelope grown by clearance/2 before folding
+    (the same curve in exact arithmetic, without re-offsetting a folded outline).
+    Pair it with the flex band shrunk by clearance/2 (:func:`printed_flex_outline`).
+    """
+    clearance = design.inputs["clearance"]
+    if design.inputs["tooth"] == "conjugate":
+        from .conjugate import bore_outline
+
+        return bore_outline(design, clearance)
+    return offset_outline(circular_outline(design), 0.5 * clearance)
+
+
+def printed_flex_outline(design: Design) -> NDArray:
+    """The undeformed flex band as printed: :func:`flex_outline` shrunk by clearance/2, mm."""
+    return offset_outline(flex_outline(design), -0.5 * design.inputs["clearance"])
 
 
 def offset_outline(points: NDArray, distance: float, quad_segs: int = 4) -> NDArray:
