@@ -1,10 +1,18 @@
-"""`fourarc design`: the design report (paper sections 2-3)."""
+"""`fourarc design`: the design report (paper sections 2-3) and the mesh check (section 4).
+
+The report's warnings include the simulation's design check
+(:func:`fourarc.sim.check_mesh`: interference, teeth that never touch, thin
+conjugate tips). With ``--strict`` an interfering design is an input error:
+exit 2 with one line naming ``tooth`` (the parameter that fixes it), like any
+other design that cannot be built; the other mesh warnings stay warnings.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
+from ..params.schema import ParamError
 from . import add_design_options, inputs_from
 
 
@@ -12,15 +20,26 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser = sub.add_parser("design", help="compute and report a design (paper sections 2-3)")
     add_design_options(parser)
     parser.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    parser.add_argument("--strict", action="store_true",
+                        help="fail (exit 2) when the simulated teeth interfere")
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..emit.report import design_object, text_report, to_json
     from ..geometry.design import Design
+    from ..sim import check_mesh
 
     inputs, name = inputs_from(args)
     design = Design(inputs)
     design.flex_tooth, design.circular_space  # noqa: B018 - impossible teeth are input errors
-    sys.stdout.write(to_json(design_object(design)) if args.json else text_report(design, name))
+    check = check_mesh(design)
+    if args.strict and check.interferes:
+        raise ParamError("tooth", f"interference (--strict): {check.warnings[0].removeprefix('tooth: ')}")
+    if args.json:
+        obj = design_object(design)
+        obj["warnings"].extend(check.warnings)
+        sys.stdout.write(to_json(obj))
+    else:
+        sys.stdout.write(text_report(design, name) + "".join(f"warning: {w}\n" for w in check.warnings))
     return 0

@@ -1,0 +1,115 @@
+"""`fourarc simulate`: engagement and interference over one mesh period (the paper's Figure 8).
+
+Prints a summary (or ``--json``: the object of :func:`fourarc.sim.summary`),
+and optionally writes the Figure-8-style picture with the penetration/contact
+plot beside it (``--plot``) and a GIF of one period (``--animate``). Exit 0
+whether or not the teeth interfere: the numbers are the result.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from ..params.schema import ParamError
+from . import EnvironmentFault, add_design_options, inputs_from
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser("simulate", help="simulate tooth engagement, interference and backlash (Figure 8)")
+    add_design_options(parser)
+    parser.add_argument("--steps", default="360", metavar="N", help="steps over one mesh period (default 360)")
+    parser.add_argument("--cam", default="fourarc", choices=("fourarc", "sinusoid"),
+                        help="neutral line: the four-arc cam or eq (1)'s sinusoid of the same delta")
+    parser.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    parser.add_argument("--plot", metavar="FILE.png",
+                        help="drive at the worst step; FILE_angle.png: figures against the angle")
+    parser.add_argument("--animate", metavar="FILE.gif", help="GIF of one mesh period")
+    parser.set_defaults(run=run)
+
+
+def _steps(text: str) -> int:
+    try:
+        steps = int(text)
+    except ValueError:
+        raise ParamError("steps", f"expected a whole number, got {text!r:.40}") from None
+    if not 1 <= steps <= 100000:
+        raise ParamError("steps", f"{steps} is outside 1 - 100000")
+    return steps
+
+
+def _progress(done: int, total: int) -> None:
+    width = 30
+    filled = width * done // total
+    sys.stderr.write(f"\rsimulating [{'#' * filled}{'.' * (width - filled)}] {done}/{total} steps")
+    if done == total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..emit.report import to_json
+    from ..geometry.design import Design
+    from ..sim import simulate, summary
+
+    steps = _steps(args.steps)
+    for flag, path, ext in (("--plot", args.plot, ".png"), ("--animate", args.animate, ".gif")):
+        if path is not None and Path(path).suffix.lower() != ext:
+            raise ParamError(flag.lstrip("-"), f"expected a {ext} file name, got {path!r:.60}")
+    inputs, name = inputs_from(args)
+    design = Design(inputs)
+    design.flex_tooth, design.circular_space  # noqa: B018 - impossible teeth are input errors
+    show = sys.stderr.isatty() and steps >= 120
+    sim = simulate(design, steps=steps, cam=args.cam, progress=_progress if show else None)
+    obj = summary(sim)
+    written = _pictures(design, sim, args)
+    if args.json:
+        sys.stdout.write(to_json(obj))
+    else:
+        sys.stdout.write(_text(name, design, obj, args.cam))
+    for path in written:
+        print(f"wrote {path}", file=sys.stderr)
+    return 0
+
+
+def _pictures(design, sim, args: argparse.Namespace) -> list[Path]:
+    from ..emit import plots
+
+    written: list[Path] = []
+    try:
+        if args.plot:
+            main = Path(args.plot)
+            written.append(plots.figure8(design, sim, main))
+            written.append(plots.angle_plot(sim, main.with_name(main.stem + "_angle.png")))
+        if args.animate:
+            written.append(plots.animation(design, sim, args.animate))
+    except OSError as err:
+        raise EnvironmentFault(f"cannot write a picture: {err.strerror or err}") from None
+    return written
+
+
+def _text(name: str, design, obj: dict, cam: str) -> str:
+    from ..sim import INTERFERENCE_MM
+
+    p = design.inputs
+    period = 360.0 / p["zc"]
+    worst = obj["worst"]
+    verdict = "INTERFERES" if obj["max_penetration_mm"] > INTERFERENCE_MM else "meshes"
+    c = p["clearance"]
+    rows = [
+        f"fourarc simulate '{name}': {cam} cam, tooth={p['tooth']}, {obj['steps']} steps over one mesh "
+        f"period ({period:.4f} deg of the wave generator)",
+        "",
+        f"  max penetration (nominal)   {1000 * obj['max_penetration_mm']:10.2f} um   -> {verdict} "
+        f"(limit {1000 * INTERFERENCE_MM:.0f} um)",
+        f"  max overlap of a pair       {obj['max_overlap_mm2']:10.6f} mm^2",
+        f"  worst                       wave generator {worst['wg_angle_deg']:.4f} deg, tooth {worst['tooth']}, "
+        f"arc {worst['segment']}",
+        f"  teeth in contact (5 um)     {obj['teeth_in_contact']['min']:>4} - {obj['teeth_in_contact']['max']}",
+        f"  backlash as printed         {obj['backlash_arcmin']['min']:10.2f} - {obj['backlash_arcmin']['max']:.2f} "
+        f"arcmin (clearance {c:g} mm; 2c/R alone: {math.degrees(2 * c / design.cam.R) * 60:.2f} arcmin)",
+        f"  ratio measured              {obj['ratio_measured']:14.9f}   (Zf/(Zc-Zf) = {p['zf'] / (p['zc'] - p['zf']):g})",
+    ]
+    return "\n".join(rows) + "\n"

@@ -1,0 +1,117 @@
+"""Engagement and interference simulation (the paper's section 4 and Figure 8).
+
+:func:`simulate` runs the rigid-body model (:mod:`fourarc.sim.engine`);
+:func:`summary` turns its result into the ``fourarc simulate --json`` object;
+:func:`check_mesh` is the design check ``fourarc design`` and ``fourarc build`` call.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..geometry.design import Design
+from .engine import CONTACT_MM, INTERFERENCE_MM, Simulation, mesh_period, simulate
+
+__all__ = ["CONTACT_MM", "INTERFERENCE_MM", "MeshCheck", "Simulation", "check_mesh", "interference_warnings",
+           "mesh_period", "segment_name", "simulate", "summary"]
+
+#: Steps of the design check: one mesh period at 120 steps moves a tooth by
+#: 1/120 of a flex pitch (30 um on the default design) per step; `fourarc simulate` resolves finer.
+CHECK_STEPS = 120
+
+
+def segment_name(segment: int) -> str:
+    """The paper's name of a neutral-line segment: ``"AB"`` (about the long axis) or ``"BC"`` (about the short)."""
+    return "AB" if int(segment) % 2 == 0 else "BC"
+
+
+def _num(x: float, digits: int = 6) -> float | None:
+    return None if not math.isfinite(x) else round(float(x), digits)
+
+
+def summary(sim: Simulation) -> dict[str, Any]:
+    """The JSON object of ``fourarc simulate --json`` (keys as in the issue, numbers as measured).
+
+    Lengths in mm, areas in mm^2, angles in degrees or arcmin as named.
+    ``max_overlap_mm2`` is the largest overlap of one tooth pair; ``worst`` is
+    the deepest penetration (the smallest clearance when nothing penetrates);
+    backlash is the total free play (both ways) as printed.
+    """
+    step, tooth = sim.worst
+    contact = sim.teeth_in_contact
+    clear = np.where(np.isfinite(sim.clearance), sim.clearance, np.inf).min(axis=1)
+    per_step = [
+        {"wg_angle_deg": _num(math.degrees(sim.wg_angle[i]), 9),
+         "max_penetration_mm": _num(sim.depth[i].max(), 7),
+         "max_overlap_mm2": _num(sim.overlap[i].max(), 7),
+         "min_clearance_mm": _num(clear[i], 7),
+         "teeth_in_contact": int(contact[i]),
+         "backlash_ccw_arcmin": _num(sim.backlash_ccw_arcmin[i], 4),
+         "backlash_cw_arcmin": _num(sim.backlash_cw_arcmin[i], 4)}
+        for i in range(sim.steps)]
+    bl = sim.backlash_arcmin
+    return {
+        "steps": sim.steps,
+        "max_penetration_mm": _num(sim.max_penetration, 7),
+        "max_overlap_mm2": _num(float(sim.overlap.max()), 7),
+        "worst": {"wg_angle_deg": _num(math.degrees(sim.wg_angle[step]), 9), "tooth": int(tooth),
+                  "segment": segment_name(sim.segment[step, tooth])},
+        "teeth_in_contact": {"min": int(contact.min()), "max": int(contact.max())},
+        "backlash_arcmin": {"min": _num(float(np.min(bl)), 4), "max": _num(float(np.max(bl)), 4)},
+        "ratio_measured": _num(sim.ratio_measured, 9),
+        "per_step": per_step,
+    }
+
+
+@dataclass(frozen=True)
+class MeshCheck:
+    """Outcome of :func:`check_mesh`: nominal interference and contact, mm; warnings as text."""
+
+    max_penetration_mm: float
+    teeth_in_contact_min: int
+    teeth_in_contact_max: int
+    warnings: tuple[str, ...]
+
+    @property
+    def interferes(self) -> bool:
+        return self.max_penetration_mm > INTERFERENCE_MM
+
+
+def check_mesh(design: Design, steps: int = CHECK_STEPS) -> MeshCheck:
+    """Simulate one mesh period at nominal geometry (no backlash) and report what would stop a print.
+
+    Warns on interference (penetration above :data:`INTERFERENCE_MM`), on teeth
+    that never touch (the backlash is then more than the clearance gives), and
+    for a conjugate ring on circular-spline tips thinner than a 0.4 mm nozzle line.
+    """
+    sim = simulate(design, steps=steps, backlash=False)
+    out: list[str] = []
+    contact = sim.teeth_in_contact
+    if sim.interferes:
+        step, tooth = sim.worst
+        out.append(f"tooth: flex teeth cut {1000 * sim.max_penetration:.1f} um into the circular spline "
+                   f"(worst at wave-generator angle {math.degrees(sim.wg_angle[step]):.3f} deg, tooth {tooth}, "
+                   f"arc {segment_name(sim.segment[step, tooth])}; limit {1000 * INTERFERENCE_MM:.0f} um): "
+                   "the drive interferes; use tooth = conjugate or lower the addendum")
+    if contact.max() == 0:
+        gap = float(np.min(sim.clearance))
+        out.append(f"tooth: no flex tooth touches the circular spline at nominal geometry (smallest gap "
+                   f"{gap:.3f} mm), so the backlash exceeds what the clearance gives; tooth = conjugate meshes")
+    if design.inputs["tooth"] == "conjugate":
+        from ..geometry.conjugate import tip_thickness
+
+        thick = tip_thickness(design)
+        if thick < 0.4:
+            out.append(f"tooth: printed circular-spline teeth are {thick:.2f} mm thick near the tip "
+                       "(under a 0.4 mm nozzle line); raise h or the flex addendum, or lower the clearance")
+    return MeshCheck(max_penetration_mm=sim.max_penetration, teeth_in_contact_min=int(contact.min()),
+                     teeth_in_contact_max=int(contact.max()), warnings=tuple(out))
+
+
+def interference_warnings(design: Design) -> list[str]:
+    """The design check's warnings, for ``fourarc design`` and ``fourarc build`` (empty when it meshes)."""
+    return list(check_mesh(design).warnings)

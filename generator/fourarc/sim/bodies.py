@@ -1,0 +1,167 @@
+"""Rigid bodies and neutral lines of the simulation.
+
+The paper's model (section 2): an inextensible neutral line of length pi df,
+Zf rigid teeth at equal arc length along it, each aligned with the local
+normal; the circular spline a rigid ring. A flex tooth is simulated as its
+*cell* (:func:`fourarc.geometry.conjugate.flex_cell`: the tooth and its root
+land to half a pitch each side), so circular-spline tips that hit the root
+land count. Each body carries a closed polygon and its material *surface*
+(an open polyline; the other edges are cuts); penetration depths are measured
+to surfaces, so the cuts never count.
+
+Frames: cells in their local (tangent u, normal v) frame, v = 0 on the
+neutral line; circular-spline tooth 0 (between space 0, centred on +x, and
+space 1) in the circular spline's frame. Lengths in mm, angles in radians.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+import shapely
+from numpy.typing import ArrayLike, NDArray
+
+from ..geometry import cam as cam_mod
+from ..geometry import outlines
+from ..geometry import sinusoid as sin_mod
+from ..geometry.conjugate import Body, _open_run
+from ..geometry.design import Design
+
+CAMS = ("fourarc", "sinusoid")
+
+
+class NeutralLine(Protocol):
+    """A cam's neutral line by arc length s (mm) from the long axis, counter-clockwise."""
+
+    @property
+    def perimeter(self) -> float: ...
+
+    @property
+    def R(self) -> float: ...
+
+    @property
+    def min_curvature_radius(self) -> float: ...
+
+    def frame(self, s: ArrayLike, offset: float = 0.0) -> tuple[NDArray, NDArray, NDArray]: ...
+
+
+@dataclass(frozen=True)
+class FourArcLine:
+    """The four-arc line (:func:`fourarc.geometry.cam.neutral_frame`, closed form)."""
+
+    cam: cam_mod.FourArcCam
+
+    @property
+    def perimeter(self) -> float:
+        return self.cam.perimeter
+
+    @property
+    def R(self) -> float:
+        return self.cam.R
+
+    @property
+    def min_curvature_radius(self) -> float:
+        return self.cam.R0
+
+    def frame(self, s: ArrayLike, offset: float = 0.0) -> tuple[NDArray, NDArray, NDArray]:
+        return cam_mod.neutral_frame(self.cam, s, offset)
+
+
+@dataclass(frozen=True)
+class SinusoidLine:
+    """The eq (1) cam of the same delta, re-parametrised to length pi df (:mod:`fourarc.geometry.sinusoid`)."""
+
+    cam: sin_mod.SinusoidCam
+
+    @property
+    def perimeter(self) -> float:
+        return self.cam.perimeter
+
+    @property
+    def R(self) -> float:
+        return self.cam.R
+
+    @property
+    def min_curvature_radius(self) -> float:
+        return self.cam.min_curvature_radius
+
+    def frame(self, s: ArrayLike, offset: float = 0.0) -> tuple[NDArray, NDArray, NDArray]:
+        return sin_mod.sinusoid_frame(self.cam, s, offset)
+
+
+def neutral_line(design: Design, cam: str = "fourarc") -> NeutralLine:
+    """The design's neutral line: ``"fourarc"`` (the paper's) or ``"sinusoid"`` (eq 1, same delta)."""
+    if cam == "sinusoid":
+        return SinusoidLine(sin_mod.sinusoid_cam(design.inputs["df"], design.delta))
+    if cam != "fourarc":
+        raise ValueError(f"cam must be one of {CAMS}, got {cam!r}")
+    return FourArcLine(design.cam)
+
+
+def circular_tooth(design: Design, printed: bool = False) -> Body:
+    """Circular-spline tooth 0 in its own frame, nominal or as printed (bore opened by clearance/2).
+
+    Cut from the ring outside :func:`fourarc.geometry.outlines.circular_outline`
+    (or :func:`~fourarc.geometry.outlines.printed_circular_outline`) by the radial
+    lines through the centres of spaces 0 and 1, closed by an arc outside the root.
+    """
+    bore = outlines.printed_circular_outline(design) if printed else outlines.circular_outline(design)
+    zc = design.inputs["zc"]
+    pitch = 2.0 * math.pi / zc
+    r_out = float(np.hypot(bore[:, 0], bore[:, 1]).max()) + 0.5 * design.mt
+    a = np.linspace(0.0, pitch, 33)
+    wedge = shapely.Polygon(np.concatenate([[[0.0, 0.0]], 2.0 * r_out * np.stack([np.cos(a), np.sin(a)], -1)]))
+    full = np.linspace(0.0, 2.0 * math.pi, 8 * zc, endpoint=False)
+    outer = shapely.Polygon(r_out * np.stack([np.cos(full), np.sin(full)], -1))
+    bore_poly = shapely.Polygon(bore)
+    tooth = outer.difference(bore_poly).intersection(wedge)
+    if tooth.geom_type != "Polygon":
+        tooth = max(tooth.geoms, key=lambda g: g.area)
+    ring = np.asarray(shapely.geometry.polygon.orient(tooth, 1.0).exterior.coords)[:-1]
+    on_bore = shapely.distance(shapely.points(ring), bore_poly.exterior) < 1e-9
+    ang = np.arctan2(ring[:, 1], ring[:, 0])
+    on_cut = (np.abs(ang) < 1e-9) | (np.abs(ang - pitch) < 1e-9)
+    return Body(polygon=ring, surface=_open_run(ring, on_bore & ~on_cut))
+
+
+@dataclass(frozen=True)
+class Bodies:
+    """Everything the simulation moves: flex cells (local) and circular-spline tooth 0, nominal and printed."""
+
+    line: NeutralLine
+    cell: Body
+    cell_printed: Body
+    tooth: Body
+    tooth_printed: Body
+    zf: int
+    zc: int
+
+    @property
+    def tip_radius(self) -> float:
+        """Innermost radius of the circular spline's teeth (nominal; the printed ones lie outside it), mm."""
+        return float(np.hypot(self.tooth.polygon[:, 0], self.tooth.polygon[:, 1]).min())
+
+    @property
+    def speed_bound(self) -> float:
+        """Upper bound of any cell point's speed per unit arc length slid along the line.
+
+        On an arc of radius rho a point at (u, v) turns about the centre: speed
+        |(u, rho + v)| / rho; the smallest rho bounds it (5 % margin for the
+        sinusoid, whose curvature varies along the tooth).
+        """
+        rho = self.line.min_curvature_radius
+        uv = self.cell.polygon
+        return 1.05 * float(np.max(np.hypot(uv[:, 0], rho + uv[:, 1]))) / rho
+
+
+def bodies(design: Design, cam: str = "fourarc") -> Bodies:
+    """The simulation's bodies for a design and cam."""
+    from ..geometry.conjugate import flex_cell
+
+    p = design.inputs
+    return Bodies(line=neutral_line(design, cam), cell=flex_cell(design), cell_printed=flex_cell(design, p["clearance"]),
+                  tooth=circular_tooth(design), tooth_printed=circular_tooth(design, printed=True),
+                  zf=p["zf"], zc=p["zc"])
