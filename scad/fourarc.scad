@@ -32,7 +32,7 @@
 _FOURARC_SCHEMA = [
     ["zc", "int", 82, 20, 400, [], undef],
     ["zf", "int", 80, 18, 400, [], undef],
-    ["tooth", "choice", "involute", undef, undef, ["involute", "cycloid", "conjugate"], undef],
+    ["tooth", "choice", "conjugate", undef, undef, ["involute", "cycloid", "conjugate"], undef],
     ["flex_tooth", "choice", "involute", undef, undef, ["involute", "cycloid"], undef],
     ["pressure_angle", "float", 20, 10, 45, [], undef],
     ["addendum", "float", 0.6, 0.05, 1.5, [], undef],
@@ -869,7 +869,8 @@ module fourarc_circular_outline(d) { polygon(fourarc_circular_outline(d)); }
 // Description:
 //   Keys: cup_length, wall_in (flex bore radius), wall_out (cup wall outer
 //   radius), bolt_circle, cam_offset (cam surface from the neutral line),
-//   housing_d, housing_bolt_circle, band_z, bearing_width.  Asserts, naming
+//   housing_d, housing_bolt_circle (undef for tooth = "conjugate", whose
+//   circular spline only the Python side cuts), band_z, bearing_width.  Asserts, naming
 //   the parameter, for what a part cannot have (tooth root inside the wall,
 //   holes that collide, a shaft bore too big for the cam, a bearing that
 //   does not fit the cam).
@@ -880,7 +881,9 @@ module fourarc_circular_outline(d) { polygon(fourarc_circular_outline(d)); }
 function fourarc_layout(d) =
     let (g = function (k) fourarc_get(d, k),
          cam = fourarc_design_cam(d), R = 0.5 * (cam[0] + cam[1]), wall = g("wall"),
-         ft = fourarc_flex_tooth(d), cs = fourarc_circular_space(d),
+         ft = fourarc_flex_tooth(d),
+         // a conjugate circular spline is the Python side's envelope: no housing sizes natively
+         cs = g("tooth") == "conjugate" ? undef : fourarc_circular_space(d),
          root_offset = ft[3] - cam[0], margin = root_offset - 0.5 * wall,
          m = fourarc_design_mt(d), xf = _fa_flex_form(d) == "involute" ? g("shift_flex") : 0,
          ded = _fa_get_or(d, "dedendum_flex", "dedendum"))
@@ -904,14 +907,14 @@ function fourarc_layout(d) =
                bearing[2] + wall, " mm so its inner ring (pi x ", bearing[1], " mm) fits the cam (", perimeter, " mm)"))
     assert(is_undef(bearing) || bearing[3] <= g("band_width"),
            is_undef(bearing) ? "" : str("band_width: the ", bearing[3], " mm wide bearing ", g("bearing"), " is wider than the band"))
+    assert(centre <= 2 * wall_in - 2, str("centre_hole: ", centre, " mm is wider than the flex bore ", 2 * wall_in, " mm"))
     assert(bolts == 0 || 0.5 * (bolt_circle + bolt_hole) <= wall_in - 1,
            str("output_bolt_circle: bolt holes reach the wall (bolt circle ", bolt_circle, " mm, flex bore ", 2 * wall_in, " mm)"))
     assert(bolts == 0 || 0.5 * (bolt_circle - bolt_hole) >= 0.5 * centre + 1,
            str("output_bolt_circle: bolt holes reach the centre hole (", bolt_circle, " mm)"))
     assert(bolts == 0 || PI * bolt_circle / bolts >= bolt_hole + 1,
            str("output_bolts: ", bolts, " holes of ", bolt_hole, " mm do not fit on a ", bolt_circle, " mm circle"))
-    assert(centre <= 2 * wall_in - 2, str("centre_hole: ", centre, " mm is wider than the flex bore ", 2 * wall_in, " mm"))
-    let (root_cs = cs[4] + g("clearance"), inner = cam[1] + t - cam[2])
+    let (root_cs = is_undef(cs) ? undef : cs[4] + g("clearance"), inner = cam[1] + t - cam[2])
     assert(g("housing_bolt_hole") <= g("housing_wall") - 1,
            str("housing_bolt_hole: ", g("housing_bolt_hole"), " mm does not fit in a ", g("housing_wall"), " mm housing wall"))
     assert(0.5 * g("shaft_diameter") + g("shaft_fit") <= inner - 3,
@@ -922,8 +925,8 @@ function fourarc_layout(d) =
     assert(g("set_screw") <= g("band_width") - 2,
            str("set_screw: a ", g("set_screw"), " mm hole does not fit in the ", g("band_width"), " mm cam"))
     [["cup_length", cup], ["wall_in", wall_in], ["wall_out", wall_out], ["bolt_circle", bolt_circle],
-     ["cam_offset", t], ["housing_d", 2 * (root_cs + g("housing_wall"))],
-     ["housing_bolt_circle", 2 * root_cs + g("housing_wall")],
+     ["cam_offset", t], ["housing_d", is_undef(root_cs) ? undef : 2 * (root_cs + g("housing_wall"))],
+     ["housing_bolt_circle", is_undef(root_cs) ? undef : 2 * root_cs + g("housing_wall")],
      ["band_z", g("mount_thickness") + g("head_clearance")],
      ["bearing_width", is_undef(bearing) ? 0 : bearing[3]]];
 
@@ -1045,6 +1048,7 @@ module fourarc_flex_spline(d) {
 // Example:
 //   fourarc_circular_spline(fourarc_design());
 module fourarc_circular_spline(d) {
+    space = fourarc_circular_space(d);  // asserts for a conjugate circular spline
     lay = fourarc_layout(d);
     fn = fourarc_get(d, "fn");
     n = fourarc_get(d, "housing_bolts");
@@ -1066,6 +1070,7 @@ module fourarc_circular_spline(d) {
 // Example:
 //   fourarc_motor_mount(fourarc_design());
 module fourarc_motor_mount(d) {
+    space = fourarc_circular_space(d);  // the housing diameter follows the circular spline's root
     lay = fourarc_layout(d);
     fn = fourarc_get(d, "fn");
     n = fourarc_get(d, "housing_bolts");
@@ -1118,6 +1123,7 @@ module fourarc_drive(d, part = "all", explode = 0) {
     else if (part == "motor_mount") fourarc_motor_mount(d);
     else if (part == "assembly") fourarc_assembly(d, explode);
     else {
+        space = fourarc_circular_space(d);
         gap = fourarc_get(fourarc_layout(d), "housing_d") + 5;
         fourarc_motor_mount(d);
         translate([gap, 0, 0]) fourarc_circular_spline(d);
@@ -1248,6 +1254,7 @@ function _fa_check_rules(d) =
          delta = df * (lam * zc / zf - 1), R0 = (df - (1 + _FA_SQRT2) * delta) / 2)
     assert(zc > zf, str("zc: must exceed zf (", zc, " <= ", zf, ")"))
     assert((zc - zf) % 2 == 0, str("zc: zc - zf = ", zc - zf, " must be a positive multiple of 2 (two-lobe wave generator)"))
+    assert(zc - zf <= 4, str("zc: zc - zf = ", zc - zf, ": a two-lobe drive takes 2 or 4 (more deforms the flex spline by several modules)"))
     assert(lam * zc / zf > 1, str("lambda: lambda * zc / zf = ", lam * zc / zf, " must exceed 1 (no radial deformation otherwise, eq 3)"))
     assert(R0 > 0.1 * df / 2, str("lambda: the deformation delta = ", delta, " mm is too large for df (arc radius R0 = ", R0, " mm, eq 9)"))
     d;

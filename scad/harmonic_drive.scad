@@ -5,8 +5,9 @@
 include <fourarc.scad>
 
 /* [Part] */
-// what to draw: every printable part side by side, one part, or the assembly (preview only)
-part = "all"; // [all, wave_generator, flex_spline, circular_spline, motor_mount, assembly]
+// what to draw: one part (F6 in under a second), all printable parts side by side, or the assembly
+// ("all" and "assembly": preview with F5; F6 unions every part, minutes in OpenSCAD 2021.01)
+part = "flex_spline"; // [all, wave_generator, flex_spline, circular_spline, motor_mount, assembly]
 // assembly only: distance the parts are pulled apart along the axis [mm]
 explode = 0; // [0:1:80]
 
@@ -16,7 +17,7 @@ zc = 82; // [20:1:400]
 // teeth of the flex spline Zf (Zc - Zf = 2 or 4, eq 2)
 zf = 80; // [18:1:400]
 // tooth form of both splines; conjugate: flex_tooth teeth, circular spline cut as their envelope
-tooth = "involute"; // [involute, cycloid, conjugate]
+tooth = "conjugate"; // [involute, cycloid, conjugate]
 // flex tooth form when tooth = conjugate
 flex_tooth = "involute"; // [involute, cycloid]
 // tool pressure angle alpha_c (involute, eq 21) [deg]

@@ -17,7 +17,7 @@ from native_driver import ENTRY, PRESETS, ROOT, VECTORS
 from fourarc.emit import customizer
 from fourarc.geometry.design import Design
 from fourarc.params.config import DEFAULT_DESIGN, resolve
-from fourarc.params.schema import PARAMS
+from fourarc.params.schema import BY_NAME, PARAMS
 from fourarc.parts import drive
 from fourarc.parts.mesh import mesh_volume
 
@@ -60,9 +60,10 @@ def test_entry_declares_every_schema_parameter_once_by_its_name():
         assert f'["{p.name}", {p.name}]' in text, f"{p.name} is not passed to fourarc_design"
     for group in {p.group for p in PARAMS}:
         assert f"/* [{group}] */" in text
-    assert re.search(r'^part = "all"; // \[all, wave_generator, flex_spline, circular_spline, motor_mount, assembly\]$',
+    assert re.search(r'^part = "flex_spline"; // \[all, wave_generator, flex_spline, circular_spline, motor_mount, assembly\]$',
                      text, flags=re.M)
-    assert re.search(r'^tooth = "involute"; // \[involute, cycloid', text, flags=re.M)
+    tooth = BY_NAME["tooth"]
+    assert re.search(rf'^tooth = "{tooth.default}"; // \[{", ".join(tooth.choices)}\]$', text, flags=re.M)
     assert re.search(r"^zc = 82; // \[20:1:400\]$", text, flags=re.M)
 
 

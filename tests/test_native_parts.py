@@ -1,6 +1,12 @@
-"""Each part rendered natively (scad/harmonic_drive.scad with a preset) and through the
-Python-emitted file (fourarc build) has the same volume, within 1 %, for every example
-whose tooth form the native library draws (involute, cycloid)."""
+"""Each part rendered natively (scad/harmonic_drive.scad) and through the Python-emitted
+file (fourarc build) has the same volume, within 1 %, wherever both sides draw the tooth form.
+
+Every example is rendered from its preset (-p/-P). The native library draws involute and
+cycloid splines; a conjugate circular spline (the flex tooth's envelope) only the Python
+side cuts, so for a conjugate example the preset gives the wave generator and the flex
+spline, and the same example with ``tooth = flex_tooth`` (an involute or cycloid pair,
+passed as -D values, since a preset would override -D) gives all four parts.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +16,7 @@ from pathlib import Path
 import pytest
 import trimesh
 from conftest import EXAMPLES
-from native_driver import ENTRY, PRESETS, run
+from native_driver import ENTRY, PRESETS, lit, run
 
 from fourarc.build import generate_files
 from fourarc.files import write_files
@@ -19,47 +25,60 @@ from fourarc.params.config import resolve
 from fourarc.render import export
 
 PARTS = ("wave_generator", "flex_spline", "circular_spline", "motor_mount")
+CONJUGATE_PARTS = ("wave_generator", "flex_spline")
 NATIVE_FORMS = ("involute", "cycloid")
 TOLERANCE = 0.01
 
 
-def native_stl(preset: str, part: str, out: Path) -> Path:
-    proc = run(["--hardwarnings", "-q", "--export-format", "binstl", "-p", str(PRESETS), "-P", preset,
-                "-D", f'part="{part}"', "-o", str(out.resolve()), str(ENTRY)], timeout=300)
-    assert proc.returncode == 0, f"{preset}/{part}: {proc.stderr[-800:]}"
+def native_stl(out: Path, part: str, preset: str | None = None, values: dict | None = None) -> Path:
+    source = ["-p", str(PRESETS), "-P", preset] if preset else \
+        [arg for k, v in (values or {}).items() for arg in ("-D", f"{k}={lit(v)}")]
+    proc = run(["--hardwarnings", "-q", "--export-format", "binstl", *source, "-D", f'part="{part}"',
+                "-o", str(out.resolve()), str(ENTRY)], timeout=300)
+    assert proc.returncode == 0, f"{preset or 'values'}/{part}: {proc.stderr[-800:]}"
     return out
 
 
-def _supported(config: Path) -> bool:
-    return resolve(config)["tooth"] in NATIVE_FORMS
+def cases() -> list[tuple[str, Path, dict, bool]]:
+    """(name, example, overrides, from its preset) for every design both sides draw."""
+    out = []
+    for config in EXAMPLES:
+        tooth = resolve(config)["tooth"]
+        out.append((config.stem, config, {}, True))
+        if tooth not in NATIVE_FORMS:
+            flex = resolve(config)["flex_tooth"]
+            out.append((f"{config.stem}+{flex}", config, {"tooth": flex}, False))
+    return out
 
 
 @pytest.fixture(scope="module")
 def volumes(tmp_path_factory) -> dict[tuple[str, str], tuple[trimesh.Trimesh, trimesh.Trimesh]]:
     tmp = tmp_path_factory.mktemp("parts")
     jobs = []
-    for config in EXAMPLES:
-        if not _supported(config):
-            continue
-        name = config.stem
+    for name, config, overrides, from_preset in cases():
+        inputs = resolve(config, overrides)
+        parts = PARTS if inputs["tooth"] in NATIVE_FORMS else CONJUGATE_PARTS
         folder = tmp / name
-        files = generate_files(Design(resolve(config)), name)
-        write_files(folder, {f"{p}.scad": files[f"{p}.scad"] for p in PARTS})
-        for part in PARTS:
-            jobs.append((name, part, folder))
+        files = generate_files(Design(inputs), name)
+        write_files(folder, {f"{p}.scad": files[f"{p}.scad"] for p in parts})
+        values = {k: v for k, v in inputs.as_dict().items() if v is not None}
+        for part in parts:
+            jobs.append((name, part, folder, config.stem if from_preset else None, values))
 
     def render(job):
-        name, part, folder = job
+        name, part, folder, preset, values = job
         python = export(folder / f"{part}.scad", folder / f"{part}.stl").path
-        native = native_stl(name, part, folder / f"native_{part}.stl")
+        native = native_stl(folder / f"native_{part}.stl", part, preset, values)
         return (name, part), (trimesh.load(python), trimesh.load(native))
 
     with ThreadPoolExecutor(max_workers=2) as pool:
         return dict(pool.map(render, jobs))
 
 
-def test_some_examples_are_compared(volumes):
-    assert len({name for name, _ in volumes}) >= 2
+def test_every_example_and_every_part_is_compared(volumes):
+    assert {name.split("+")[0] for name, _ in volumes} == {c.stem for c in EXAMPLES}
+    for part in PARTS:
+        assert sum(p == part for _, p in volumes) >= 2, part
 
 
 @pytest.mark.parametrize("part", PARTS)

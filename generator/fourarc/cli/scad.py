@@ -121,9 +121,11 @@ def run_render(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True)
     seconds = time.perf_counter() - start
-    if proc.returncode != 0:
+    # a PNG export exits 0 even when an assert stopped the model (2021.01): look for ERROR too
+    if proc.returncode != 0 or "ERROR:" in proc.stderr:
         lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
         detail = next((ln for ln in lines if "ERROR" in ln or "WARNING" in ln), lines[-1] if lines else "")
+        args.out.unlink(missing_ok=True)
         raise EnvironmentFault(f"{args.preset}/{args.part}: OpenSCAD failed (exit {proc.returncode}): "
                                f"{detail.strip()[:300]}")
     print(f"{args.out} ({seconds:.2f} s)")
