@@ -2,6 +2,7 @@
 backlash against clearance, and every example meshing."""
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -143,3 +144,20 @@ def test_every_printable_example_meshes_with_backlash_from_its_clearance(path):
 def test_the_sinusoid_cam_on_the_same_teeth_differs(default_sim):
     sin = simulate(Design(validate({})), steps=STEPS, cam="sinusoid", backlash=False)
     assert sin.max_penetration > 10 * default_sim.max_penetration
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not os.environ.get("FOURARC_SLOW"), reason="sweep: FOURARC_SLOW=1")
+@pytest.mark.parametrize("zf,diff,df,lam,form", [
+    (60, 2, 60.0, 1.0, "involute"), (100, 2, 120.0, 0.995, "cycloid"), (120, 4, 150.0, 1.01, "involute"),
+    (72, 2, 100.0, 0.99, "cycloid"), (160, 2, 160.0, 1.0, "involute")])
+def test_conjugate_designs_mesh_across_sizes(zf, diff, df, lam, form):
+    d = Design(validate({"zf": zf, "zc": zf + diff, "df": df, "lambda": lam, "tooth": "conjugate",
+                         "flex_tooth": form, "dedendum": 0.6 if form == "cycloid" else 0.75,
+                         "addendum": 0.5 if form == "cycloid" else 0.6}))
+    sim = simulate(d, steps=360)
+    assert sim.max_penetration <= INTERFERENCE_MM
+    assert sim.teeth_in_contact.min() >= 1
+    assert sim.ratio_measured == pytest.approx(zf / diff, abs=1e-6)
+    reference = math.degrees(2 * d.inputs["clearance"] / d.cam.R) * 60
+    assert reference <= sim.backlash_arcmin.min() and sim.backlash_arcmin.max() <= 1.3 * reference

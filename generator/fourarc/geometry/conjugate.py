@@ -98,10 +98,10 @@ def flex_cell(design: Design, clearance: float = 0.0) -> Body:
     cell = shapely.geometry.polygon.orient(cell.intersection(shapely.box(-u_cut, base, u_cut, 1e3)), 1.0)
     ring = np.asarray(cell.exterior.coords)[:-1]
     on_surface = (np.abs(ring[:, 0]) < u_cut - 1e-9) & (ring[:, 1] > base + 1e-9)
-    return Body(polygon=ring, surface=_open_run(ring, on_surface, left_to_right=True))
+    return Body(polygon=ring, surface=open_run(ring, on_surface, left_to_right=True))
 
 
-def _open_run(ring: NDArray, keep: NDArray, left_to_right: bool = False) -> NDArray:
+def open_run(ring: NDArray, keep: NDArray, left_to_right: bool = False) -> NDArray:
     """The run of a closed ring's points where ``keep`` holds, plus the cut point at each end.
 
     Assumes one contiguous run (cyclically).
@@ -166,11 +166,15 @@ def swept_space(design: Design, clearance: float = 0.0, wg_angles: NDArray | Non
         lobe = 0.5 * math.pi * p["zf"] / p["zc"]
         dense = np.linspace(-lobe, lobe, _DENSE_POSES)
         xy = lobe_poses(design, dense, cell)
-        reach = np.hypot(xy[..., 0], xy[..., 1]).max(axis=1) >= tip_radius(design) - clearance - 0.05 * design.mt
+        radius = np.hypot(xy[..., 0], xy[..., 1]).max(axis=1)
+        reach = radius >= tip_radius(design) - clearance - 0.05 * design.mt
         move = np.linalg.norm(np.diff(xy, axis=0), axis=-1).max(axis=1)
         travelled = np.concatenate([[0.0], np.cumsum(np.where(reach[1:] | reach[:-1], move, 0.0))])
         pick = np.flatnonzero(np.diff(np.floor(travelled / STEP_MM), prepend=-1.0) > 0)
-        pick = np.union1d(pick, [0, dense.size - 1])
+        # the deepest poses (the long axis, phi = 0, and any local maximum of reach) bound the space's
+        # bottom, where the tip's path turns: a chord between poses either side would cut it short
+        peaks = 1 + np.flatnonzero((radius[1:-1] >= radius[:-2]) & (radius[1:-1] >= radius[2:]))
+        pick = np.union1d(pick, np.concatenate([[0, dense.size // 2, dense.size - 1], peaks]))
         pick = pick[reach[pick] | np.roll(reach, 1)[pick] | np.roll(reach, -1)[pick]]
         wg_angles = dense[pick]
     pieces = shapely.polygons(lobe_poses(design, wg_angles, cell))
@@ -215,7 +219,7 @@ def _profile(design: Design, clearance: float) -> NDArray:
     ring = np.asarray(shapely.geometry.polygon.orient(bore, 1.0).exterior.coords)[:-1]
     ang = np.arctan2(ring[:, 1], ring[:, 0])
     off_edge = (np.hypot(ring[:, 0], ring[:, 1]) > 1e-6) & (np.abs(np.abs(ang) - 0.5 * pitch) > 1e-9)
-    run = _open_run(ring, off_edge)
+    run = open_run(ring, off_edge)
     # simplify the +angle half (from the space axis, angle 0, to the tooth axis) and mirror it: exact symmetry
     axis = shapely.LineString([[0.0, 0.0], [r_big, 0.0]])
     line = shapely.LineString(run)

@@ -99,8 +99,9 @@ def check_mesh(design: Design, steps: int = CHECK_STEPS) -> MeshCheck:
                    "the drive interferes; use tooth = conjugate or lower the addendum")
     if contact.max() == 0:
         gap = float(np.min(sim.clearance))
-        out.append(f"tooth: no flex tooth touches the circular spline at nominal geometry (smallest gap "
-                   f"{gap:.3f} mm), so the backlash exceeds what the clearance gives; tooth = conjugate meshes")
+        within = f"smallest gap {gap:.3f} mm" if math.isfinite(gap) else "none within reach"
+        out.append(f"tooth: no flex tooth touches the circular spline at nominal geometry ({within}), "
+                   "so the backlash exceeds what the clearance gives; tooth = conjugate meshes")
     if design.inputs["tooth"] == "conjugate":
         from ..geometry.conjugate import tip_thickness
 

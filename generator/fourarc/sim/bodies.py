@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..geometry import cam as cam_mod
 from ..geometry import outlines
 from ..geometry import sinusoid as sin_mod
-from ..geometry.conjugate import Body, _open_run
+from ..geometry.conjugate import Body, open_run
 from ..geometry.design import Design
 
 CAMS = ("fourarc", "sinusoid")
@@ -124,7 +124,7 @@ def circular_tooth(design: Design, printed: bool = False) -> Body:
     on_bore = shapely.distance(shapely.points(ring), bore_poly.exterior) < 1e-9
     ang = np.arctan2(ring[:, 1], ring[:, 0])
     on_cut = (np.abs(ang) < 1e-9) | (np.abs(ang - pitch) < 1e-9)
-    return Body(polygon=ring, surface=_open_run(ring, on_bore & ~on_cut))
+    return Body(polygon=ring, surface=open_run(ring, on_bore & ~on_cut))
 
 
 @dataclass(frozen=True)
