@@ -16,7 +16,7 @@ all: print
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV) || { \
 	  echo "fourarc: python3 -m venv failed; on Debian: apt-get install python3-venv" >&2; exit 1; }
-	$(PY) -m pip install -q --disable-pip-version-check -e '.[test]'
+	$(PY) -m pip install -q --disable-pip-version-check -e '.[test,cad]'
 	@touch $@
 
 setup: $(STAMP)
@@ -35,6 +35,11 @@ test: $(STAMP) openscad
 
 test-slow: $(STAMP) openscad
 	FOURARC_SLOW=1 $(PY) -m pytest
+
+# STEP files of the cross-checked build123d solids, in build/step/<design>/
+.PHONY: step
+step: $(STAMP) openscad
+	$(FOURARC) crosscheck $(if $(DESIGN),--config $(DESIGN))
 
 bench: $(STAMP) openscad
 	$(PY) bench/bench.py
