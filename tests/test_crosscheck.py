@@ -5,6 +5,7 @@ import dataclasses
 import functools
 import json
 import math
+import os
 import re
 import subprocess
 import sys
@@ -241,6 +242,8 @@ def _step_vertices(path) -> np.ndarray:
 
 def test_cli_json_and_step_files(tmp_path, capsys):
     out = tmp_path / "step"
+    umask = os.umask(0)
+    os.umask(umask)
     code = main(["crosscheck", "--json", "--out", str(out), "--part", "wave_generator", "--part", "motor_mount",
                  "--stl"])
     captured = capsys.readouterr()
@@ -258,6 +261,7 @@ def test_cli_json_and_step_files(tmp_path, capsys):
         assert row["build123d_volume"] == pytest.approx(predicted[name].volume, rel=1e-5)
         step = out / f"{name}.step"
         assert row["step"] == str(step) and row["step_bytes"] == step.stat().st_size > 10_000
+        assert step.stat().st_mode & 0o777 == 0o666 & ~umask  # as any new file, not mkstemp's 0600
         head = step.read_text()[:2000]
         assert head.startswith("ISO-10303-21;") and "AUTOMOTIVE_DESIGN" in head
         # the STEP's own vertices span the part's predicted bounding box
@@ -310,3 +314,21 @@ def test_design_and_cli_import_do_not_import_build123d():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "[]"
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not os.environ.get("FOURARC_SLOW"), reason="every STEP file of every example: FOURARC_SLOW=1")
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_every_step_file_of_every_example(path, tmp_path, capsys):
+    out = tmp_path / "step"
+    assert main(["crosscheck", "--config", str(path), "--json", "--out", str(out)]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    design = Design(resolve(path))
+    fn = design.inputs["fn"]
+    for part in drive.build_parts(design)[1]:
+        row = obj["parts"][part.name]
+        assert row["ok"], (part.name, row["failures"])
+        pts = _step_vertices(out / f"{part.name}.step")
+        pred = measure.predict(part, fn)
+        np.testing.assert_allclose(pts.min(axis=0), pred.bbox_min, atol=0.01 * max(np.ptp(pts, axis=0)))
+        np.testing.assert_allclose(pts.max(axis=0), pred.bbox_max, atol=0.01 * max(np.ptp(pts, axis=0)))

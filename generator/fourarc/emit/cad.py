@@ -225,6 +225,9 @@ def _write_atomic(path: Path, write) -> int:
             raise OSError(f"build123d could not write {path}")
         if Path(tmp).stat().st_size == 0:
             raise OSError(f"build123d wrote an empty {path}")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a STEP file is for sharing
         os.replace(tmp, path)
     finally:
         Path(tmp).unlink(missing_ok=True)
