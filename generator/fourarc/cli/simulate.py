@@ -79,6 +79,9 @@ def _pictures(design, sim, args: argparse.Namespace) -> list[Path]:
 
     written: list[Path] = []
     try:
+        for target in (args.plot, args.animate):
+            if target:
+                Path(target).parent.mkdir(parents=True, exist_ok=True)
         if args.plot:
             main = Path(args.plot)
             written.append(plots.figure8(design, sim, main))
