@@ -85,18 +85,19 @@ def test_bore_is_valid_ccw_and_has_zc_fold_symmetry():
     assert crossings == 2 * zc
 
 
-def test_printed_bore_is_the_nominal_opened_by_half_the_clearance():
+def test_printed_bore_is_the_nominal_opened_by_the_clearance():
     d = Design(validate({}))
     c = d.inputs["clearance"]
     nominal, printed = O.circular_outline(d), O.printed_circular_outline(d)
-    reference = shapely.Polygon(O.offset_outline(nominal, 0.5 * c, quad_segs=16))
-    # printed points lie on the offset of the nominal bore (to the simplification tolerance)
-    dist = shapely.distance(shapely.points(printed), reference.exterior)
-    assert dist.max() < 3 * C.SIMPLIFY_MM
+    # every printed point lies the clearance away from the nominal bore (round offset)
+    dist = shapely.distance(shapely.points(printed), shapely.Polygon(nominal).exterior)
+    assert np.allclose(dist, c, atol=1e-6)
     assert shapely.Polygon(printed).area > shapely.Polygon(nominal).area
-    # involute and cycloid keep the existing meaning: offset_outline of the nominal bore
-    inv = Design(validate({"tooth": "involute"}))
-    assert np.allclose(O.printed_circular_outline(inv), O.offset_outline(O.circular_outline(inv), 0.5 * c))
+    # growing the swept space before folding (2 x c/2 here) gives the same bore
+    pre = shapely.Polygon(C.bore_outline(d, 2 * c))
+    assert shapely.distance(shapely.points(printed), pre.exterior).max() < 3 * C.SIMPLIFY_MM + 0.01 * c
+    # the flex band is printed nominal: the clearance is all in the bore
+    assert np.array_equal(O.printed_flex_outline(d), O.flex_outline(d))
 
 
 def test_conjugate_space_as_a_tooth_form_gives_back_the_bore():

@@ -18,8 +18,10 @@ bounded below). The construction follows the method notes:
   cap (the convex part above the pitch circle), so sharp tip corners leave
   scallops of order step^2 instead of order step; poses are chosen so that no
   vertex moves more than :data:`STEP_MM` between them.
-- Clearance: the swept space is grown by clearance/2 (round offset) before
-  folding, matching the flex band shrunk by clearance/2.
+- Clearance: the printed ring is this nominal bore opened by the whole
+  clearance (:func:`fourarc.geometry.outlines.printed_circular_outline`, the
+  parts' convention); ``bore_outline(design, c)`` can instead grow the swept
+  space by c/2 before folding, which the tests use to check the two agree.
 - Simplified to :data:`SIMPLIFY_MM` (Douglas-Peucker).
 
 Lengths in mm, angles in radians; pure functions (results are cached by inputs).
@@ -292,7 +294,7 @@ def tip_thickness(design: Design, fraction: float = 0.25) -> float:
     clearance opens the spaces (method notes); this measures it on the
     printed bore, at r_tip + fraction (r_root - r_tip).
     """
-    bore = bore_outline(design, design.inputs["clearance"])
+    bore = outlines.printed_circular_outline(design)
     r = np.hypot(bore[:, 0], bore[:, 1])
     radius = float(r.min() + fraction * (r.max() - r.min()))
     pitch = 2.0 * math.pi / design.inputs["zc"]

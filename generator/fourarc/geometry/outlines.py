@@ -65,31 +65,28 @@ def circular_outline(design: Design) -> NDArray:
 
 
 def printed_circular_outline(design: Design) -> NDArray:
-    """The circular spline's bore as printed: the nominal bore opened by clearance/2, mm.
+    """The circular spline's bore as printed: the nominal bore grown by the whole clearance, mm.
 
-    Involute and cycloid: :func:`offset_outline` of :func:`circular_outline` by
-    +clearance/2. Conjugate: the envelope grown by clearance/2 before folding
-    (the same curve in exact arithmetic, without re-offsetting a folded outline).
-    Pair it with the flex band shrunk by clearance/2 (:func:`printed_flex_outline`).
+    The one clearance convention, shared with the emitted parts: the flex band is
+    printed nominal (:func:`printed_flex_outline`) and the circular spline's bore is
+    opened by ``clearance`` with a round offset of $fn/4 segments a quarter turn,
+    exactly as ``offset(r = clearance)`` does in circular_spline.scad. Every tooth
+    form, conjugate included, goes through the same offset.
     """
-    clearance = design.inputs["clearance"]
-    if design.inputs["tooth"] == "conjugate":
-        from .conjugate import bore_outline
-
-        return bore_outline(design, clearance)
-    return offset_outline(circular_outline(design), 0.5 * clearance)
+    p = design.inputs
+    return offset_outline(circular_outline(design), p["clearance"], quad_segs=max(1, p["fn"] // 4))
 
 
 def printed_flex_outline(design: Design) -> NDArray:
-    """The undeformed flex band as printed: :func:`flex_outline` shrunk by clearance/2, mm."""
-    return offset_outline(flex_outline(design), -0.5 * design.inputs["clearance"])
+    """The undeformed flex band as printed: nominal (the clearance is all in the bore), mm."""
+    return flex_outline(design)
 
 
 def offset_outline(points: NDArray, distance: float, quad_segs: int = 4) -> NDArray:
     """The closed outline grown (distance > 0) or shrunk by ``distance`` mm, round joins.
 
-    Used for print clearance: the flex band shrinks and the circular bore grows
-    by half the clearance each, so flanks part by ``clearance`` in total.
+    Used for print clearance: the circular bore grows by ``clearance`` (see
+    :func:`printed_circular_outline`).
     """
     if distance == 0.0:
         return points

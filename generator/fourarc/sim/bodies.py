@@ -102,7 +102,7 @@ def neutral_line(design: Design, cam: str = "fourarc") -> NeutralLine:
 
 
 def circular_tooth(design: Design, printed: bool = False) -> Body:
-    """Circular-spline tooth 0 in its own frame, nominal or as printed (bore opened by clearance/2).
+    """Circular-spline tooth 0 in its own frame, nominal or as printed (bore opened by the clearance).
 
     Cut from the ring outside :func:`fourarc.geometry.outlines.circular_outline`
     (or :func:`~fourarc.geometry.outlines.printed_circular_outline`) by the radial
@@ -162,6 +162,6 @@ def bodies(design: Design, cam: str = "fourarc") -> Bodies:
     from ..geometry.conjugate import flex_cell
 
     p = design.inputs
-    return Bodies(line=neutral_line(design, cam), cell=flex_cell(design), cell_printed=flex_cell(design, p["clearance"]),
+    return Bodies(line=neutral_line(design, cam), cell=flex_cell(design), cell_printed=flex_cell(design),
                   tooth=circular_tooth(design), tooth_printed=circular_tooth(design, printed=True),
                   zf=p["zf"], zc=p["zc"])
