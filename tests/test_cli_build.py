@@ -12,7 +12,8 @@ from conftest import ROOT
 from fourarc import files as files_mod
 from fourarc.cli import main
 
-PARTS = ("wave_generator", "flex_spline", "circular_spline", "motor_mount")
+PARTS = ("wave_generator", "flex_spline", "circular_spline", "motor_mount", "housing", "output_flange",
+         "end_cover")
 
 
 def listing(folder):
@@ -105,7 +106,7 @@ def test_print_renders_stls(tmp_path, capsys):
     assert main(["print", "--build-dir", str(tmp_path), "--config", str(ROOT / "examples" / "ratio50_d100.toml")]) == 0
     out = capsys.readouterr().out
     for k, part in enumerate(PARTS, 1):
-        assert f"[{k}/4] ratio50_d100/{part}" in out
+        assert f"[{k}/{len(PARTS)}] ratio50_d100/{part}" in out
         stl = tmp_path / "stl" / "ratio50_d100" / f"{part}.stl"
         assert stl.stat().st_size > 1000
     assert not [p for p in (tmp_path / "stl" / "ratio50_d100").iterdir() if p.name.startswith(".")]
@@ -147,3 +148,26 @@ def test_hostile_title_is_escaped(tmp_path):
     driver.write_text(text + "\necho(design_title);\n")
     subprocess.run(["openscad", "-o", str(echo), str(driver)], check=True, capture_output=True)
     assert echo.read_text().strip() == f'ECHO: "{title}"'  # echo shows the raw string
+
+
+def test_print_3mf(tmp_path, capsys):
+    import zipfile
+
+    assert main(["print", "--build-dir", str(tmp_path), "--format", "3mf"]) == 0
+    files = sorted((tmp_path / "3mf" / "robot_joint_40").iterdir())
+    assert [f.stem for f in files] == sorted(PARTS)
+    for f in files:
+        with zipfile.ZipFile(f) as z:  # a 3MF is a zip package with a 3D model part
+            assert any(n.endswith(".model") for n in z.namelist())
+
+
+def test_build_warns_and_strict_refuses_an_interfering_design(tmp_path, capsys):
+    guide = ROOT / "examples" / "reference" / "paper_table1_guide.toml"
+    args = ["build", "--config", str(guide), "--set", "dedendum=0.3", "--out"]
+    assert main([*args, str(tmp_path / "a")]) == 0
+    err = capsys.readouterr().err
+    assert "warning: tooth: flex teeth cut" in err and "interferes" in err
+    assert main([*args, str(tmp_path / "b"), "--strict"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("fourarc: error: tooth: interference (--strict)")
+    assert not (tmp_path / "b").exists()

@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..params.schema import ParamError
 from . import EnvironmentFault, add_design_options, inputs_from
 
 
@@ -13,7 +14,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser = sub.add_parser("build", help="write the parts as self-contained OpenSCAD files")
     add_design_options(parser)
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder (created if needed)")
+    add_strict_option(parser)
     parser.set_defaults(run=run)
+
+
+def add_strict_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--strict", action="store_true",
+                        help="fail (exit 2, nothing written) when the simulated teeth interfere")
 
 
 def write_design(args: argparse.Namespace, out: Path) -> tuple[str, list[Path]]:
@@ -22,8 +29,16 @@ def write_design(args: argparse.Namespace, out: Path) -> tuple[str, list[Path]]:
     from ..files import write_files
     from ..geometry.design import Design
 
+    from ..sim import check_mesh
+
     inputs, name = inputs_from(args)
-    files = generate_files(Design(inputs), name)  # raises ParamError before any write
+    design = Design(inputs)
+    files = generate_files(design, name)  # raises ParamError before any write
+    check = check_mesh(design)  # the engagement simulation's design check (section 4)
+    if getattr(args, "strict", False) and check.interferes:
+        raise ParamError("tooth", f"interference (--strict): {check.warnings[0].removeprefix('tooth: ')}")
+    for warning in [*design.warnings(), *check.warnings]:
+        print(f"warning: {warning}", file=sys.stderr)
     try:
         return name, write_files(out, files)
     except OSError as err:

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from . import EnvironmentFault, add_design_options
-from .build import write_design
+from .build import add_strict_option, write_design
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -15,6 +15,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--format", choices=("stl", "3mf"), default="stl")
     parser.add_argument("--build-dir", default="build", metavar="DIR",
                         help="scad files go to DIR/scad/<design>, meshes to DIR/<format>/<design>")
+    add_strict_option(parser)
     parser.set_defaults(run=run)
 
 
