@@ -1,55 +1,71 @@
 # fourarc — the two commands a maker needs are `make print` and `make test`;
 # both do all the set-up (a .venv with the package, OpenSCAD from apt-get as root).
+# `make print` installs only what printing needs; `make test` adds the test tools and
+# build123d (about 1 GB, for the cross-check and STEP files).
 
 PYTHON  ?= python3
 VENV    := .venv
 PY      := $(VENV)/bin/python
 FOURARC := $(VENV)/bin/fourarc
-STAMP   := $(VENV)/.installed-stamp
+RUN     := $(VENV)/.stamp-run
+DEV     := $(VENV)/.stamp-dev
+PIP     := $(PY) -m pip install -q --disable-pip-version-check
 DESIGN  ?=
 FORMAT  ?= stl
 
-.PHONY: all print test test-slow bench images examples readme clean setup openscad
+.PHONY: all print examples test test-slow step bench images readme golden scad clean openscad
 
 all: print
 
-$(STAMP): pyproject.toml
-	@test -x $(PY) || $(PYTHON) -m venv $(VENV) || { \
-	  echo "fourarc: python3 -m venv failed; on Debian: apt-get install python3-venv" >&2; exit 1; }
-	$(PY) -m pip install -q --disable-pip-version-check -e '.[test,cad]'
+$(PY):
+	@$(PYTHON) -m venv $(VENV) || { \
+	  echo "fourarc: '$(PYTHON) -m venv' failed; on Debian: apt-get install python3-venv" >&2; exit 1; }
+
+$(RUN): pyproject.toml | $(PY)
+	$(PIP) -e .
 	@touch $@
 
-setup: $(STAMP)
+$(DEV): pyproject.toml | $(PY)
+	$(PIP) -e '.[test,cad]'
+	@touch $@ $(RUN)
 
 openscad:
 	@sh tools/ensure-openscad
 
-print: $(STAMP) openscad
+# STLs of the default design (DESIGN=examples/x.toml for another) in build/stl/<design>/
+print: $(RUN) openscad
 	$(FOURARC) print $(if $(DESIGN),--config $(DESIGN)) --format $(FORMAT)
 
-examples: $(STAMP) openscad
+examples: $(RUN) openscad
 	@for f in examples/*.toml; do $(FOURARC) print --config $$f --format $(FORMAT) || exit 1; done
 
-test: $(STAMP) openscad
+test: $(DEV) openscad
 	$(PY) -m pytest
 
-test-slow: $(STAMP) openscad
-	FOURARC_SLOW=1 $(PY) -m pytest
+test-slow: $(DEV) openscad
+	FOURARC_SLOW=1 FOURARC_SWEEP=300 $(PY) -m pytest
 
 # STEP files of the cross-checked build123d solids, in build/step/<design>/
-.PHONY: step
-step: $(STAMP) openscad
+step: $(DEV) openscad
 	$(FOURARC) crosscheck $(if $(DESIGN),--config $(DESIGN))
 
-bench: $(STAMP) openscad
+bench: $(DEV) openscad
 	$(PY) bench/bench.py
 
-images: $(STAMP)
+images: $(RUN)
 	@sh tools/ensure-openscad --display
 	$(FOURARC) images $(if $(DESIGN),--config $(DESIGN))
 
-readme: $(STAMP)
+# regenerate what is generated and committed: the README's parameter table, the
+# native Customizer entry, presets and test vectors, the golden measurements
+readme: $(RUN)
 	$(PY) tools/update_readme.py README.md
+
+scad: $(RUN)
+	$(FOURARC) scad generate
+
+golden: $(DEV) openscad
+	$(PY) tools/update_golden.py
 
 clean:
 	rm -rf build

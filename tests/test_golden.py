@@ -1,0 +1,26 @@
+"""Golden regressions: every part of every example renders to the volume, area and bounding
+box stored in tests/golden/ (refresh on purpose with `make golden`)."""
+
+import json
+import sys
+
+import pytest
+
+from conftest import EXAMPLES, ROOT
+
+sys.path.insert(0, str(ROOT / "tools"))
+from update_golden import measure_example  # noqa: E402
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+def test_example_matches_golden(path):
+    golden_file = ROOT / "tests" / "golden" / f"{path.stem}.json"
+    assert golden_file.exists(), f"no golden data for {path.stem}: run `make golden`"
+    golden = json.loads(golden_file.read_text())
+    now = measure_example(path)
+    assert set(now) == set(golden)
+    for part, g in golden.items():
+        n = now[part]
+        assert n["volume"] == pytest.approx(g["volume"], rel=1e-6), part
+        assert n["area"] == pytest.approx(g["area"], rel=1e-6), part
+        assert n["bbox"] == pytest.approx(g["bbox"], abs=1e-4), part
