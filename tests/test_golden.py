@@ -4,6 +4,7 @@ box stored in tests/golden/ (refresh on purpose with `make golden`)."""
 import json
 import sys
 
+import numpy as np
 import pytest
 
 from conftest import EXAMPLES, ROOT
@@ -23,4 +24,4 @@ def test_example_matches_golden(path):
         n = now[part]
         assert n["volume"] == pytest.approx(g["volume"], rel=1e-6), part
         assert n["area"] == pytest.approx(g["area"], rel=1e-6), part
-        assert n["bbox"] == pytest.approx(g["bbox"], abs=1e-4), part
+        assert np.allclose(n["bbox"], g["bbox"], atol=1e-4), part
