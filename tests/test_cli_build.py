@@ -171,3 +171,13 @@ def test_build_warns_and_strict_refuses_an_interfering_design(tmp_path, capsys):
     lines = capsys.readouterr().err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("fourarc: error: tooth: interference (--strict)")
     assert not (tmp_path / "b").exists()
+
+
+def test_outputs_get_ordinary_permissions(tmp_path):
+    old = os.umask(0o022)
+    try:
+        assert main(["print", "--build-dir", str(tmp_path)]) == 0
+    finally:
+        os.umask(old)
+    for path in [*(tmp_path / "scad").rglob("*.*"), *(tmp_path / "stl").rglob("*.stl")]:
+        assert stat.S_IMODE(path.stat().st_mode) == 0o644, path

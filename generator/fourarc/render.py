@@ -29,6 +29,12 @@ class RenderResult:
     size: int
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def openscad_command() -> str:
     """The OpenSCAD executable: $FOURARC_OPENSCAD, else `openscad` on PATH."""
     exe = os.environ.get("FOURARC_OPENSCAD") or shutil.which("openscad")
@@ -55,6 +61,7 @@ def export(scad: Path, out: Path, fmt: str = "stl", timeout: float = 600.0) -> R
     exe = openscad_command()
     out.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=f".{fmt}", dir=out.parent)
+    os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; outputs get the usual permissions
     os.close(fd)
     start = time.perf_counter()
     try:
