@@ -28,6 +28,7 @@ COLLISION_MM3 = 1e-3
 NUDGE = 0.05
 SHANK_D = 3.0
 PROBE = (1.46, 1.49)   # radii between an M3 tap hole (1.45) and the thread's crest (1.5)
+M3H = bom.M3_HEAD[1]
 INTENDED = {frozenset({"wave_generator", "flex_spline"}), frozenset({"flex_spline", "circular_spline"})}
 
 
@@ -180,5 +181,3 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
         problems.append(f"the cam is {-slack:.3f} mm longer than the flex spline's bore")
     return FitReport(tuple(collisions), tuple(screw_rows), tuple(contacts), slack, tuple(problems))
 
-
-M3H = bom.M3_HEAD[1]

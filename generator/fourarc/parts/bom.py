@@ -78,20 +78,19 @@ def screws(design: Design) -> tuple[Screw, ...]:
     out = output_stack(design, lay)
     cs_height = p["head_clearance"] + p["band_width"]
 
-    def make(role, clamp, thread, count, into, through, param):
-        return Screw(role, "", screw_length(param, clamp, thread), count, clamp, thread, into, through)
+    def screw(role, clamp, thread, count, into, through, param):
+        length = screw_length(param, clamp, thread)
+        return Screw(role, f"M3x{length:g} socket head (ISO 4762)", length, count, clamp, thread, into, through)
 
-    rows = [
-        make("housing", p["mount_thickness"] + cs_height, THREAD_DEPTH - 0.5, p["housing_bolts"], "housing",
-             ("motor_mount", "circular_spline"), "housing_bolts"),
-        make("end cover", out.z_cover_top - out.z_top, cover_thread_depth(out) - 0.5, p["cover_bolts"],
-             "housing", ("end_cover",), "cover_thickness"),
-        make("output flange", p["diaphragm"], p["flange_thickness"], p["output_bolts"], "output_flange",
-             ("flex_spline",), "flange_thickness"),
-        make("motor", p["mount_thickness"], NEMA17_THREAD, 4, "motor", ("motor_mount",), "mount_thickness"),
-    ]
-    return tuple(Screw(s.role, f"M3x{s.length:g} socket head (ISO 4762)", s.length, s.count, s.clamp,
-                       s.thread, s.into, s.through) for s in rows)
+    return (
+        screw("housing", p["mount_thickness"] + cs_height, THREAD_DEPTH - 0.5, p["housing_bolts"], "housing",
+              ("motor_mount", "circular_spline"), "housing_bolts"),
+        screw("end cover", out.z_cover_top - out.z_top, cover_thread_depth(out) - 0.5, p["cover_bolts"],
+              "housing", ("end_cover",), "cover_thickness"),
+        screw("output flange", p["diaphragm"], p["flange_thickness"], p["output_bolts"], "output_flange",
+              ("flex_spline",), "flange_thickness"),
+        screw("motor", p["mount_thickness"], NEMA17_THREAD, 4, "motor", ("motor_mount",), "mount_thickness"),
+    )
 
 
 def bill_of_materials(design: Design) -> Bom:
