@@ -24,6 +24,8 @@
 //   a whole design ...... fourarc_design() fourarc_get() fourarc_flex_tooth() fourarc_circular_space()
 //                         fourarc_flex_outline() fourarc_circular_outline() fourarc_flex_teeth_on_cam()
 //                         fourarc_layout()
+//   conjugate ring ...... fourarc_conjugate_tip_radius() fourarc_flex_cell() fourarc_conjugate_angles()
+//                         fourarc_conjugate_space() fourarc_conjugate_root() fourarc_conjugate_bore()
 //   parts ............... fourarc_wave_generator() fourarc_flex_spline() fourarc_circular_spline()
 //                         fourarc_motor_mount() fourarc_assembly() fourarc_drive()
 
@@ -103,12 +105,20 @@ _FOURARC_BEARINGS = [
 ];
 // Allowable flex bending strain per material (about a quarter of the yield strain).
 _FOURARC_STRAIN_LIMITS = [["pla", 0.005], ["petg", 0.01], ["nylon", 0.015], ["tpu", 0.05]];
+// Conjugate sweep (geometry/conjugate.py): [largest vertex step mm, tip margin modules, cell base modules].
+_FOURARC_CONJUGATE = [0.01, 0.1, 1];
 // ---- END GENERATED ----
 
 _FA_SQRT2 = sqrt(2);
 _FA_NEMA17_BOLT_SQUARE = 31;   // NEMA 17: 31 mm bolt square
 _FA_CAM_SEGMENTS = 360;        // samples of the cam outline (as the Python parts)
 _FA_SET_SCREW_SEGMENTS = 16;
+// largest vertex movement between conjugate sweep poses, mm: 5x the Python side's _FOURARC_CONJUGATE[0]; the
+// cap hulls keep the scallops second order (within 1.5 um of a 0.0025 mm sweep on every example)
+_FA_CONJUGATE_STEP = 0.05;
+_FA_TIP_MARGIN_MODULES = _FOURARC_CONJUGATE[1]; // conjugate tip circle above the flex tips' lowest path
+_FA_CELL_BASE_MODULES = _FOURARC_CONJUGATE[2];  // the swept cell's cut bottom below the flex root
+_FA_PEAK_SCAN_DEG = 0.1;       // reach scanned for its maxima every 0.1 deg (those near the long axis are ~0.4 deg apart)
 
 
 // Section: Design numbers (eqs 2-19, 24)
@@ -783,7 +793,7 @@ function fourarc_flex_tooth(d) =
 //   t = fourarc_circular_space(fourarc_design());
 function fourarc_circular_space(d) =
     assert(fourarc_get(d, "tooth") != "conjugate",
-           "tooth: a conjugate circular spline is cut by the Python generator (`fourarc build`); the native library draws involute and cycloid splines")
+           "tooth: a conjugate circular spline has no closed-form tooth space; fourarc_conjugate_bore() cuts it as the flex tooth's envelope")
     let (m = fourarc_design_mt(d), zc = fourarc_get(d, "zc"), r = 0.5 * m * zc,
          x = _fa_flex_form(d) == "involute" ? fourarc_get(d, "shift_circular") : 0,
          ha = _fa_get_or(d, "addendum_circular", "addendum"), hf = _fa_get_or(d, "dedendum_circular", "dedendum"),
@@ -851,6 +861,9 @@ module fourarc_flex_teeth_on_cam(d, wg_angle = 0) {
 //   pts = fourarc_circular_outline(design);
 // Description:
 //   Space 0 centred on +x; the ring's material lies outside this curve.
+//   For tooth = "conjugate" the module draws fourarc_conjugate_bore() (the
+//   flex tooth's envelope, a 2-D union) and the function, which would need
+//   that union's points, stops with an assert.
 // Arguments:
 //   design = from fourarc_design()
 // Example:
@@ -859,7 +872,158 @@ function fourarc_circular_outline(d) =
     let (sp = fourarc_circular_space(d))
     _fa_drop_repeats(fourarc_gear_outline([sp[0], sp[1]], fourarc_get(d, "zc")));
 
-module fourarc_circular_outline(d) { polygon(fourarc_circular_outline(d)); }
+module fourarc_circular_outline(d) {
+    if (fourarc_get(d, "tooth") == "conjugate") fourarc_conjugate_bore(d);
+    else polygon(fourarc_circular_outline(d));
+}
+
+// Section: The conjugate circular spline (tooth = "conjugate")
+//   The ring's tooth spaces are the envelope of the flex tooth's motion, cut
+//   as a gear shaper would (the Python side: generator/fourarc/geometry/conjugate.py).
+//   In the circular spline's frame the wave generator turns by phi and the
+//   flex spline by phi + psi, psi = -phi Zc/Zf.  One flex tooth cell (tooth 0)
+//   is posed over half a lobe, phi in [0, 90 Zf/Zc] degrees (the long axis to
+//   the short axis), consecutive poses joined by the convex hull of the tooth's
+//   cap; the other half is the mirror image (the motion at -phi mirrors that
+//   at phi).  Every tooth space is that one turned by whole pitches 360/Zc
+//   (tooth k at psi is tooth 0 at psi + 360 k/Zf turned by 360 k/Zc).  Only
+//   2-D booleans (Clipper): no CGAL.
+
+// Function: fourarc_conjugate_tip_radius()
+// Synopsis: The conjugate circular spline's tip circle: the flex tips' lowest path (short axis) plus 0.1 module, mm.
+// Usage:
+//   r = fourarc_conjugate_tip_radius(design);
+// Description:
+//   The flex tooth's outermost point is innermost at the short axis; it is
+//   sampled at 201 positions across one flex pitch there (as the Python side).
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   echo(fourarc_conjugate_tip_radius(fourarc_design()));
+function fourarc_conjugate_tip_radius(d) =
+    let (cam = fourarc_design_cam(d), zf = fourarc_get(d, "zf"), L = PI * (cam[0] + cam[1]),
+         tooth = _fa_to_local(fourarc_flex_tooth(d), cam[0]),
+         reach = [for (x = _fa_linspace(-0.5, 0.5, 201))
+                     let (f = fourarc_cam_frame(cam, 0.25 * L + x * L / zf))
+                     max([for (q = _fa_place(tooth, f[0], f[1])) norm(q)])])
+    min(reach) + _FA_TIP_MARGIN_MODULES * fourarc_design_mt(d);
+
+// Function: fourarc_flex_cell()
+// Synopsis: One flex tooth cell [polygon, cap] in its local (tangent u, normal v) frame, mm.
+// Usage:
+//   cell = fourarc_flex_cell(design);
+// Description:
+//   The flex tooth with its root land to half a pitch each side (180/Zt
+//   degrees on the equivalent gear, about its centre R0 below the neutral
+//   line) and a cut bottom one module below the root: what a gear shaper's
+//   cutter would be.  The cap is the tooth's part above the equivalent
+//   gear's pitch circle (convex for both forms); consecutive poses are joined
+//   by the hull of their caps.
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   polygon(fourarc_flex_cell(fourarc_design())[0]);
+function fourarc_flex_cell(d) =
+    let (R0 = fourarc_design_cam(d)[0], ft = fourarc_flex_tooth(d), half = 180 / ft[5], low = ft[0][0],
+         tooth = _fa_to_local(ft, R0),
+         land = function (a) [low * sin(a), low * cos(a) - R0],
+         left = [for (a = _fa_linspace(-half, -ft[1][0], 8, false)) land(a)],
+         right = [for (i = [1 : 7]) land(_fa_linspace(ft[1][0], half, 8)[i])],
+         surface = concat(left, tooth, right),
+         base = ft[3] - R0 - _FA_CELL_BASE_MODULES * fourarc_design_mt(d),
+         polygon = concat(surface, [[surface[len(surface) - 1][0], base], [surface[0][0], base]]))
+    [_fa_drop_repeats(polygon), [for (q = tooth) if (norm([q[0], q[1] + R0]) >= ft[2]) q]];
+
+// Function: fourarc_conjugate_angles()
+// Synopsis: The wave-generator angles (degrees) of the sweep's poses over half a lobe, long axis first.
+// Usage:
+//   phi = fourarc_conjugate_angles(design, [step]);
+// Description:
+//   From phi = 0 (the long axis) to 90 Zf/Zc, each step chosen so that no
+//   cell vertex moves more than `step` mm; the local maxima of the cell's
+//   reach (the deepest poses, where the tip's path turns; scanned every
+//   0.1 degree, refined by golden-section search) are added, since a chord
+//   between poses either side of one would cut the space's bottom short.  Only poses that reach the tip
+//   circle (minus 0.05 module), and their neighbours, are kept.
+// Arguments:
+//   design = from fourarc_design()
+//   step = largest vertex movement between consecutive poses, mm.  Default: 0.05 (Python: 0.01; scallops within 1.5 um)
+// Example:
+//   echo(len(fourarc_conjugate_angles(fourarc_design())));
+function fourarc_conjugate_angles(d, step = _FA_CONJUGATE_STEP) =
+    assert(is_num(step) && step > 0, str("step: must be a positive length in mm, got ", step))
+    let (ctx = _fa_sweep_context(d), cell = fourarc_flex_cell(d)[0], lobe = 90 * ctx[2] / ctx[1],
+         walk = [for (phi = 0; phi < lobe; phi = _fa_next_angle(ctx, cell, phi, step)) phi],
+         scan = _fa_linspace(0, lobe, ceil(lobe / _FA_PEAK_SCAN_DEG) + 1),
+         r = [for (phi = scan) _fa_reach(ctx, cell, phi)],
+         n = len(scan),
+         peaks = [for (i = [1 : n - 2]) if (r[i] >= r[i - 1] && r[i] >= r[i + 1])
+                      _fa_golden_peak(ctx, cell, scan[i - 1], scan[i + 1])],
+         all = _fa_sort(concat(walk, [lobe], peaks)),
+         rr = [for (phi = all) _fa_reach(ctx, cell, phi)],
+         limit = fourarc_conjugate_tip_radius(d) - 0.05 * fourarc_design_mt(d),
+         m = len(all))
+    [for (i = [0 : m - 1]) if (rr[i] >= limit || (i > 0 && rr[i - 1] >= limit) || (i < m - 1 && rr[i + 1] >= limit)) all[i]];
+
+// Function&Module: fourarc_conjugate_space()
+// Synopsis: The space one flex tooth cell sweeps over a lobe, in the circular spline's frame (space 0 on +x).
+// Usage: As a module
+//   fourarc_conjugate_space(design, [step]);
+// Usage: As a function
+//   sweep = fourarc_conjugate_space(design, [step]);  // [cells, caps] of every pose, phi >= 0
+// Description:
+//   The function returns the posed cells and caps over half a lobe
+//   (fourarc_conjugate_angles()); the module draws their union, the hulls of
+//   consecutive caps, and the mirror image of all that (exact symmetry).
+//   Nominal: no clearance (the printed ring opens the whole bore by it).
+// Arguments:
+//   design = from fourarc_design()
+//   step = as fourarc_conjugate_angles().  Default: 0.05
+// Example:
+//   fourarc_conjugate_space(fourarc_design());
+function fourarc_conjugate_space(d, step = _FA_CONJUGATE_STEP) =
+    let (ctx = _fa_sweep_context(d), cell = fourarc_flex_cell(d), phi = fourarc_conjugate_angles(d, step))
+    [[for (a = phi) _fa_pose(ctx, cell[0], a)], [for (a = phi) _fa_pose(ctx, cell[1], a)]];
+
+module fourarc_conjugate_space(d, step = _FA_CONJUGATE_STEP) {
+    _fa_draw_sweep(fourarc_conjugate_space(d, step));
+}
+
+// Function: fourarc_conjugate_root()
+// Synopsis: The conjugate circular spline's root radius (the deepest point of its spaces, nominal), mm.
+// Usage:
+//   r = fourarc_conjugate_root(design, [step]);
+// Arguments:
+//   design = from fourarc_design()
+//   step = as fourarc_conjugate_angles().  Default: 0.05
+// Example:
+//   echo(fourarc_conjugate_root(fourarc_design()));
+function fourarc_conjugate_root(d, step = _FA_CONJUGATE_STEP) =
+    let (ctx = _fa_sweep_context(d), cell = fourarc_flex_cell(d)[0])
+    max([for (phi = fourarc_conjugate_angles(d, step)) _fa_reach(ctx, cell, phi)]);
+
+// Module: fourarc_conjugate_bore()
+// Synopsis: The conjugate circular spline's nominal toothed bore: the tip disk and the swept space every 360/Zc.
+// Usage:
+//   fourarc_conjugate_bore(design, [step]);
+// Description:
+//   What fourarc_circular_outline() draws for tooth = "conjugate"; the ring's
+//   material lies outside.  There is no function twin: the union is 2-D
+//   geometry (Clipper), not a point list; fourarc_conjugate_space() returns
+//   the poses it is made of.
+// Arguments:
+//   design = from fourarc_design()
+//   step = as fourarc_conjugate_angles().  Default: 0.05
+// Example:
+//   difference() { circle(d = 120); fourarc_conjugate_bore(fourarc_design()); }
+module fourarc_conjugate_bore(d, step = _FA_CONJUGATE_STEP) {
+    zc = fourarc_get(d, "zc");
+    sweep = fourarc_conjugate_space(d, step);
+    union() {
+        circle(r = fourarc_conjugate_tip_radius(d), $fn = max(256, 16 * zc));
+        for (k = [0 : zc - 1]) rotate(360 * k / zc) _fa_draw_sweep(sweep);
+    }
+}
 
 // Function: fourarc_layout()
 // Synopsis: Sizes shared by the parts, checked for building: [[name, mm], ...].
@@ -869,8 +1033,8 @@ module fourarc_circular_outline(d) { polygon(fourarc_circular_outline(d)); }
 // Description:
 //   Keys: cup_length, wall_in (flex bore radius), wall_out (cup wall outer
 //   radius), bolt_circle, cam_offset (cam surface from the neutral line),
-//   housing_d, housing_bolt_circle (undef for tooth = "conjugate", whose
-//   circular spline only the Python side cuts), band_z, bearing_width.  Asserts, naming
+//   housing_d, housing_bolt_circle (from the circular spline's root; for
+//   tooth = "conjugate" fourarc_conjugate_root()), band_z, bearing_width.  Asserts, naming
 //   the parameter, for what a part cannot have (tooth root inside the wall,
 //   holes that collide, a shaft bore too big for the cam, a bearing that
 //   does not fit the cam).
@@ -882,8 +1046,8 @@ function fourarc_layout(d) =
     let (g = function (k) fourarc_get(d, k),
          cam = fourarc_design_cam(d), R = 0.5 * (cam[0] + cam[1]), wall = g("wall"),
          ft = fourarc_flex_tooth(d),
-         // a conjugate circular spline is the Python side's envelope: no housing sizes natively
-         cs = g("tooth") == "conjugate" ? undef : fourarc_circular_space(d),
+         // the circular spline's root: the deepest point of the conjugate sweep, or the tooth space's root circle
+         cs_root = g("tooth") == "conjugate" ? fourarc_conjugate_root(d) : fourarc_circular_space(d)[4],
          root_offset = ft[3] - cam[0], margin = root_offset - 0.5 * wall,
          m = fourarc_design_mt(d), xf = _fa_flex_form(d) == "involute" ? g("shift_flex") : 0,
          ded = _fa_get_or(d, "dedendum_flex", "dedendum"))
@@ -914,7 +1078,7 @@ function fourarc_layout(d) =
            str("output_bolt_circle: bolt holes reach the centre hole (", bolt_circle, " mm)"))
     assert(bolts == 0 || PI * bolt_circle / bolts >= bolt_hole + 1,
            str("output_bolts: ", bolts, " holes of ", bolt_hole, " mm do not fit on a ", bolt_circle, " mm circle"))
-    let (root_cs = is_undef(cs) ? undef : cs[4] + g("clearance"), inner = cam[1] + t - cam[2])
+    let (root_cs = cs_root + g("clearance"), inner = cam[1] + t - cam[2])
     assert(g("housing_bolt_hole") <= g("housing_wall") - 1,
            str("housing_bolt_hole: ", g("housing_bolt_hole"), " mm does not fit in a ", g("housing_wall"), " mm housing wall"))
     assert(0.5 * g("shaft_diameter") + g("shaft_fit") <= inner - 3,
@@ -925,8 +1089,8 @@ function fourarc_layout(d) =
     assert(g("set_screw") <= g("band_width") - 2,
            str("set_screw: a ", g("set_screw"), " mm hole does not fit in the ", g("band_width"), " mm cam"))
     [["cup_length", cup], ["wall_in", wall_in], ["wall_out", wall_out], ["bolt_circle", bolt_circle],
-     ["cam_offset", t], ["housing_d", is_undef(root_cs) ? undef : 2 * (root_cs + g("housing_wall"))],
-     ["housing_bolt_circle", is_undef(root_cs) ? undef : 2 * root_cs + g("housing_wall")],
+     ["cam_offset", t], ["housing_d", 2 * (root_cs + g("housing_wall"))],
+     ["housing_bolt_circle", 2 * root_cs + g("housing_wall")],
      ["band_z", g("mount_thickness") + g("head_clearance")],
      ["bearing_width", is_undef(bearing) ? 0 : bearing[3]]];
 
@@ -1040,22 +1204,22 @@ module fourarc_flex_spline(d) {
 // Usage:
 //   fourarc_circular_spline(design);
 // Description:
-//   The nominal toothed bore grows by the whole `clearance` (round offset);
-//   the flex band stays nominal.  One linear_extrude, head_clearance +
-//   band_width tall.
+//   The nominal toothed bore (fourarc_circular_outline(); for tooth =
+//   "conjugate" the flex tooth's envelope, fourarc_conjugate_bore()) grows by
+//   the whole `clearance` (round offset); the flex band stays nominal.  One
+//   linear_extrude, head_clearance + band_width tall; 2-D booleans only.
 // Arguments:
 //   design = from fourarc_design()
 // Example:
 //   fourarc_circular_spline(fourarc_design());
 module fourarc_circular_spline(d) {
-    space = fourarc_circular_space(d);  // asserts for a conjugate circular spline
     lay = fourarc_layout(d);
     fn = fourarc_get(d, "fn");
     n = fourarc_get(d, "housing_bolts");
     linear_extrude(height = fourarc_get(d, "head_clearance") + fourarc_get(d, "band_width"), convexity = 10)
         difference() {
             circle(d = fourarc_get(lay, "housing_d"), $fn = fn);
-            offset(r = fourarc_get(d, "clearance"), $fn = fn) polygon(fourarc_circular_outline(d));
+            offset(r = fourarc_get(d, "clearance"), $fn = fn) fourarc_circular_outline(d);
             for (i = [0 : n - 1]) rotate(30 + i * 360 / n) translate([0.5 * fourarc_get(lay, "housing_bolt_circle"), 0])
                 circle(d = fourarc_get(d, "housing_bolt_hole"), $fn = fn);
         }
@@ -1070,8 +1234,7 @@ module fourarc_circular_spline(d) {
 // Example:
 //   fourarc_motor_mount(fourarc_design());
 module fourarc_motor_mount(d) {
-    space = fourarc_circular_space(d);  // the housing diameter follows the circular spline's root
-    lay = fourarc_layout(d);
+    lay = fourarc_layout(d);  // the housing diameter follows the circular spline's root
     fn = fourarc_get(d, "fn");
     n = fourarc_get(d, "housing_bolts");
     linear_extrude(height = fourarc_get(d, "mount_thickness"), convexity = 10)
@@ -1123,7 +1286,6 @@ module fourarc_drive(d, part = "all", explode = 0) {
     else if (part == "motor_mount") fourarc_motor_mount(d);
     else if (part == "assembly") fourarc_assembly(d, explode);
     else {
-        space = fourarc_circular_space(d);
         gap = fourarc_get(fourarc_layout(d), "housing_d") + 5;
         fourarc_motor_mount(d);
         translate([gap, 0, 0]) fourarc_circular_spline(d);
@@ -1217,6 +1379,59 @@ function _fa_disc_face(i_out, ring, rings, holes, bolts, fn) =
     [for (i = [0 : fn - 1]) each concat([i_out + i],
         [for (k = [0 : 1 : bolts - 1]) if (at[k] == i) each concat(bolt_loop(k), [i_out + i])],
         (bolts == 0 && has_centre && i == 0) ? concat(centre_loop, [i_out]) : [])];
+
+// -- conjugate sweep helpers
+// [cam, zc, zf, R] of a design, for the pose functions
+function _fa_sweep_context(d) =
+    let (cam = fourarc_design_cam(d)) [cam, fourarc_get(d, "zc"), fourarc_get(d, "zf"), 0.5 * (cam[0] + cam[1])];
+
+// a local outline of flex tooth 0 at wave-generator angle phi (deg), wave-generator frame
+function _fa_pose_wg(ctx, local, phi) =
+    let (f = fourarc_cam_frame(ctx[0], ctx[3] * fourarc_flex_rotation(phi, ctx[1], ctx[2]) * PI / 180))
+    _fa_place(local, f[0], f[1]);
+
+// the same in the circular spline's frame (the wave generator's frame turned by +phi)
+function _fa_pose(ctx, local, phi) =
+    let (c = cos(phi), s = sin(phi)) [for (q = _fa_pose_wg(ctx, local, phi)) [c * q[0] - s * q[1], s * q[0] + c * q[1]]];
+
+// the outermost radius of a posed outline (a rotation does not change it)
+function _fa_reach(ctx, local, phi) = max([for (q = _fa_pose_wg(ctx, local, phi)) norm(q)]);
+
+// the largest vertex movement between the poses at phi and phi + dphi (circular spline's frame)
+function _fa_move(ctx, local, phi, dphi) =
+    let (a = _fa_pose(ctx, local, phi), b = _fa_pose(ctx, local, phi + dphi))
+    max([for (i = [0 : len(a) - 1]) norm(b[i] - a[i])]);
+
+// the next pose angle: a trial step from the speed at phi, shrunk if the vertices moved more than `step`
+function _fa_next_angle(ctx, local, phi, step) =
+    let (probe = 1e-3, t = probe * step / max(_fa_move(ctx, local, phi, probe), 1e-12),
+         m = _fa_move(ctx, local, phi, t))
+    phi + (m > step ? t * step / m : t);
+
+// golden-section search for the angle of largest reach in [a, b]
+function _fa_golden_peak(ctx, local, a, b, iterations = 40) =
+    let (g = (sqrt(5) - 1) / 2, c = b - g * (b - a), e = a + g * (b - a))
+    iterations == 0 ? 0.5 * (a + b)
+    : _fa_reach(ctx, local, c) >= _fa_reach(ctx, local, e)
+        ? _fa_golden_peak(ctx, local, a, e, iterations - 1)
+        : _fa_golden_peak(ctx, local, c, b, iterations - 1);
+
+// numbers in ascending order (quicksort)
+function _fa_sort(v) =
+    len(v) <= 1 ? v
+    : let (p = v[floor(len(v) / 2)])
+      concat(_fa_sort([for (x = v) if (x < p) x]), [for (x = v) if (x == p) x], _fa_sort([for (x = v) if (x > p) x]));
+
+// the union of posed cells, hulls of consecutive caps, and its mirror image about the x axis
+module _fa_draw_sweep(sweep) {
+    cells = sweep[0];
+    caps = sweep[1];
+    module half() {
+        for (c = cells) polygon(c);
+        for (i = [0 : 1 : len(caps) - 2]) hull() { polygon(caps[i]); polygon(caps[i + 1]); }
+    }
+    union() { half(); mirror([0, 1]) half(); }
+}
 
 // Motor-shaft bore: "round", "d_flat" (flat facing +y) or "keyed" (key on +y), as the Python parts
 module _fa_shaft_bore(kind, d, fit, flat, key, fn) {

@@ -93,6 +93,19 @@ def test_unknown_part_and_unknown_parameter(tmp_path):
     assert proc.returncode == 1 and "zcc: unknown parameter" in proc.stderr
 
 
-def test_conjugate_circular_spline_is_refused_natively():
-    proc = _native({"tooth": '"conjugate"'}, part="circular_spline")
-    assert proc.returncode == 1 and "tooth: a conjugate circular spline is cut by the Python generator" in proc.stderr
+def test_conjugate_ring_has_no_closed_form_space(tmp_path):
+    """A conjugate ring is a 2-D union (fourarc_conjugate_bore); the point-list functions say so, naming tooth."""
+    for call in ("fourarc_circular_space", "fourarc_circular_outline"):
+        scad = tmp_path / f"{call}.scad"
+        scad.write_text(f'use <{LIBRARY}>\nx = {call}(fourarc_design([["tooth", "conjugate"]]));\ncube(1);\n',
+                        encoding="utf-8")
+        proc = run(["-q", "-o", str(tmp_path / "x.stl"), str(scad)])
+        assert proc.returncode == 1 and "tooth: a conjugate circular spline has no closed-form tooth space" \
+            in proc.stderr, call
+
+
+def test_bad_conjugate_step_names_it(tmp_path):
+    scad = tmp_path / "step.scad"
+    scad.write_text(f"use <{LIBRARY}>\nfourarc_conjugate_bore(fourarc_design(), step = 0);\n", encoding="utf-8")
+    proc = run(["-q", "-o", str(tmp_path / "x.dxf"), str(scad)])
+    assert proc.returncode == 1 and "step: must be a positive length" in proc.stderr

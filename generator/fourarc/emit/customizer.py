@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..geometry import cam as cam_mod
+from ..geometry import conjugate
 from ..geometry import kinematics as kin
 from ..geometry import outlines
 from ..geometry.design import Design
@@ -72,11 +73,13 @@ def schema_row(p: Param) -> str:
 
 
 def library_block() -> str:
-    """The schema, the 618xx bearings and the strain limits as OpenSCAD constants."""
+    """The schema, the 618xx bearings, the strain limits and the conjugate sweep's constants for OpenSCAD."""
     rows = ",\n".join(f"    {schema_row(p)}" for p in PARAMS)
     bearings = ",\n".join(f"    [{scad_string(b.name)}, {scad_number(float(b.bore))}, {scad_number(float(b.od))}, "
                           f"{scad_number(float(b.width))}]" for b in BEARINGS_618.values())
     strain = ", ".join(f"[{scad_string(k)}, {scad_number(v)}]" for k, v in kin.STRAIN_LIMITS.items())
+    sweep = ", ".join(scad_number(float(v)) for v in (conjugate.STEP_MM, conjugate.TIP_MARGIN_MODULES,
+                                                      conjugate._CELL_BASE_MODULES))
     return (f"{BEGIN}\n"
             "// Every design parameter: [name, kind, default, min, max (text: max length), choices, unset sentinel].\n"
             f"_FOURARC_SCHEMA = [\n{rows}\n];\n"
@@ -84,6 +87,8 @@ def library_block() -> str:
             f"_FOURARC_BEARINGS = [\n{bearings}\n];\n"
             "// Allowable flex bending strain per material (about a quarter of the yield strain).\n"
             f"_FOURARC_STRAIN_LIMITS = [{strain}];\n"
+            "// Conjugate sweep (geometry/conjugate.py): [largest vertex step mm, tip margin modules, cell base modules].\n"
+            f"_FOURARC_CONJUGATE = [{sweep}];\n"
             f"{END}")
 
 
