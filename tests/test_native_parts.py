@@ -1,11 +1,12 @@
 """Each part rendered natively (scad/harmonic_drive.scad) and through the Python-emitted
-file (fourarc build) has the same volume, within 1 %, wherever both sides draw the tooth form.
+file (fourarc build) has the same volume, within 1 %, and the same bounding box.
 
-Every example is rendered from its preset (-p/-P). The native library draws involute and
-cycloid splines; a conjugate circular spline (the flex tooth's envelope) only the Python
-side cuts, so for a conjugate example the preset gives the wave generator and the flex
-spline, and the same example with ``tooth = flex_tooth`` (an involute or cycloid pair,
-passed as -D values, since a preset would override -D) gives all four parts.
+Every example is rendered from its preset (-p/-P), all four parts: the native library cuts
+the conjugate circular spline itself (fourarc_conjugate_bore, the flex tooth's envelope).
+A conjugate example is also rendered with ``tooth = flex_tooth`` (an involute or cycloid
+pair, passed as -D values, since a preset would override -D), so both closed-form rings
+are compared too. ``part = "assembly"`` and ``"all"`` of the default preset must evaluate
+(CSG export: every part's geometry instantiated, no CGAL union).
 """
 
 from __future__ import annotations
@@ -25,7 +26,6 @@ from fourarc.params.config import resolve
 from fourarc.render import export
 
 PARTS = ("wave_generator", "flex_spline", "circular_spline", "motor_mount")
-CONJUGATE_PARTS = ("wave_generator", "flex_spline")
 NATIVE_FORMS = ("involute", "cycloid")
 TOLERANCE = 0.01
 
@@ -57,7 +57,7 @@ def volumes(tmp_path_factory) -> dict[tuple[str, str], tuple[trimesh.Trimesh, tr
     jobs = []
     for name, config, overrides, from_preset in cases():
         inputs = resolve(config, overrides)
-        parts = PARTS if inputs["tooth"] in NATIVE_FORMS else CONJUGATE_PARTS
+        parts = PARTS
         folder = tmp / name
         files = generate_files(Design(inputs), name)
         write_files(folder, {f"{p}.scad": files[f"{p}.scad"] for p in parts})
@@ -79,6 +79,22 @@ def test_every_example_and_every_part_is_compared(volumes):
     assert {name.split("+")[0] for name, _ in volumes} == {c.stem for c in EXAMPLES}
     for part in PARTS:
         assert sum(p == part for _, p in volumes) >= 2, part
+    conjugate = [c.stem for c in EXAMPLES if resolve(c)["tooth"] == "conjugate"]
+    for name in conjugate:  # the native conjugate ring and its housing, from the preset itself
+        assert (name, "circular_spline") in volumes and (name, "motor_mount") in volumes, name
+
+
+@pytest.mark.parametrize("part", ["assembly", "all"])
+def test_assembly_and_all_evaluate_natively(tmp_path, part):
+    """The default preset (conjugate) draws every part in place: a CSG export instantiates them all."""
+    from fourarc.params.config import DEFAULT_DESIGN
+
+    out = tmp_path / f"{part}.csg"
+    proc = run(["--hardwarnings", "-q", "-p", str(PRESETS), "-P", DEFAULT_DESIGN, "-D", f'part="{part}"',
+                "-o", str(out.resolve()), str(ENTRY)], timeout=300)
+    assert proc.returncode == 0, proc.stderr[-800:]
+    text = out.read_text(encoding="utf-8")
+    assert text.count("linear_extrude(") >= 3 and "polyhedron(" in text and "hull()" in text
 
 
 @pytest.mark.parametrize("part", PARTS)
