@@ -1,7 +1,8 @@
 """Native-library benchmark (called by `make bench` through bench/bench.py, or alone):
 the time OpenSCAD takes to render each part of the default preset from
-scad/harmonic_drive.scad (the library computes every outline itself), against
-the same part from the Python-emitted self-contained file (outlines baked in).
+scad/harmonic_drive.scad (the library computes every outline itself, the
+conjugate circular spline's sweep included), against the same part from the
+Python-emitted self-contained file (outlines baked in).
 
 Each render is a fresh headless OpenSCAD process exporting binary STL; the
 best of --repeats runs is shown. Numbers are measured here; nothing is asserted.
@@ -58,9 +59,9 @@ def python_emitted(scad: Path, out: Path, repeats: int) -> tuple[float, float, i
 def run(repeats: int = 3, preset: str | None = None) -> dict[str, dict[str, tuple[float, float, int]]]:
     """{part: {"native": (s, MiB, triangles), "python": (...)}} for the default preset.
 
-    A conjugate circular spline is cut only by the Python side: for such a preset the
-    circular spline and motor mount are timed on the same design with tooth = flex_tooth
-    (keys "circular_spline*" and "motor_mount*").
+    Every part comes from the preset itself. For a conjugate preset the circular spline
+    and motor mount are also timed on the same design with tooth = flex_tooth (the
+    closed-form ring; keys "circular_spline*" and "motor_mount*").
     """
     from fourarc.build import generate_files
     from fourarc.cli.scad import preset_names
@@ -72,21 +73,20 @@ def run(repeats: int = 3, preset: str | None = None) -> dict[str, dict[str, tupl
         raise SystemExit(f"bench_native: no preset {preset!r} in {PRESETS.name}")
     config = ROOT / "examples" / f"{preset}.toml"
     inputs = resolve(config if config.exists() else None)
-    variant = inputs if inputs["tooth"] in ("involute", "cycloid") else \
-        resolve(config if config.exists() else None, {"tooth": inputs["flex_tooth"]})
-    files = generate_files(Design(inputs), preset)
-    variant_files = generate_files(Design(variant), preset)
-    values = {k: v for k, v in variant.as_dict().items() if v is not None}
+    jobs = [(part, part, inputs, preset) for part in PARTS]
+    if inputs["tooth"] not in ("involute", "cycloid"):
+        variant = resolve(config if config.exists() else None, {"tooth": inputs["flex_tooth"]})
+        jobs += [(f"{part}*", part, variant, None) for part in ("circular_spline", "motor_mount")]
     results: dict[str, dict[str, tuple[float, float, int]]] = {}
     with tempfile.TemporaryDirectory(prefix="fourarc-bench-native-") as tmp_name:
         tmp = Path(tmp_name)
-        for part in PARTS:
-            own = part in ("flex_spline", "wave_generator") or variant is inputs
-            key = part if own else f"{part}*"
+        for key, part, design_inputs, own_preset in jobs:
+            files = generate_files(Design(design_inputs), preset)
             scad = tmp / f"{part}.scad"
-            scad.write_text((files if own else variant_files)[f"{part}.scad"], encoding="utf-8")
+            scad.write_text(files[f"{part}.scad"], encoding="utf-8")
+            values = {k: v for k, v in design_inputs.as_dict().items() if v is not None}
             results[key] = {
-                "native": native(part, tmp / f"n_{part}.stl", repeats, preset if own else None, values),
+                "native": native(part, tmp / f"n_{part}.stl", repeats, own_preset, values),
                 "python": python_emitted(scad, tmp / f"p_{part}.stl", repeats)}
     return results
 
@@ -109,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
         line += f" {p[0]:9.2f} {p[1]:6.0f} {p[2]:7d}"
         print(line, flush=True)
     if any(k.endswith("*") for k in results):
-        print("* conjugate preset: timed with tooth = flex_tooth (the native library cuts no conjugate ring)")
+        print("* the same design with tooth = flex_tooth (closed-form involute/cycloid ring), for comparison")
     return 0
 
 

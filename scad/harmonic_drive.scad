@@ -5,7 +5,8 @@
 include <fourarc.scad>
 
 /* [Part] */
-// what to draw: one part (F6 in under a second), all printable parts side by side, or the assembly
+// what to draw: one part (F6 in under 2 s; the conjugate ring is swept natively), all printable parts
+// side by side, or the assembly
 // ("all" and "assembly": preview with F5; F6 unions every part, minutes in OpenSCAD 2021.01)
 part = "flex_spline"; // [all, wave_generator, flex_spline, circular_spline, motor_mount, assembly]
 // assembly only: distance the parts are pulled apart along the axis [mm]
