@@ -8,8 +8,6 @@ Numbers are measured here, each render a fresh OpenSCAD process; nothing is asse
 from __future__ import annotations
 
 import argparse
-import os
-import struct
 import subprocess
 import sys
 import tempfile
@@ -26,31 +24,12 @@ from fourarc.params.schema import validate  # noqa: E402
 from fourarc.parts import drive  # noqa: E402
 from fourarc.render import openscad_command  # noqa: E402
 from naive import naive_circular, naive_flex  # noqa: E402
+from timing import timed_render  # noqa: E402
 
 
 def render(scad: Path, timeout: float) -> tuple[float, float, int]:
-    """(seconds, peak MiB, triangles) of one OpenSCAD export in a fresh process."""
-    out = scad.with_suffix(".stl")
-    start = time.perf_counter()
-    proc = subprocess.Popen([openscad_command(), "-q", "--export-format", "binstl", "-o", str(out), str(scad)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = start + timeout
-    while True:
-        pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-        if pid:
-            break
-        if time.perf_counter() > deadline:
-            proc.kill()
-            os.wait4(proc.pid, 0)
-            return float("inf"), float("nan"), 0
-        time.sleep(0.01)
-    seconds = time.perf_counter() - start
-    if status != 0:
-        raise SystemExit(f"bench: OpenSCAD failed on {scad.name}")
-    with out.open("rb") as f:
-        f.seek(80)
-        triangles = struct.unpack("<I", f.read(4))[0]
-    return seconds, usage.ru_maxrss / 1024.0, triangles
+    """(seconds, peak MiB, triangles) of one OpenSCAD export of ``scad`` in a fresh process."""
+    return timed_render([str(scad)], scad.with_suffix(".stl"), timeout)
 
 
 def best_of(scad: Path, repeats: int, timeout: float) -> tuple[float, float, int]:

@@ -11,35 +11,18 @@ best of --repeats runs is shown. Numbers are measured here; nothing is asserted.
 from __future__ import annotations
 
 import argparse
-import os
-import struct
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 ENTRY = ROOT / "scad" / "harmonic_drive.scad"
 PRESETS = ROOT / "scad" / "harmonic_drive.json"
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import timed_render  # noqa: E402
+
 PARTS = ("flex_spline", "wave_generator", "circular_spline", "motor_mount")
-
-
-def timed_render(args: list[str], out: Path, timeout: float = 600.0) -> tuple[float, float, int]:
-    """(seconds, peak MiB, triangles) of one OpenSCAD export in a fresh process."""
-    from fourarc.render import openscad_command
-
-    start = time.perf_counter()
-    proc = subprocess.Popen([openscad_command(), "-q", "--hardwarnings", "--export-format", "binstl",
-                             "-o", str(out), *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
-    seconds = time.perf_counter() - start
-    if status != 0:
-        raise SystemExit(f"bench_native: OpenSCAD failed: {proc.stderr.read().decode()[-400:]}")
-    with out.open("rb") as f:
-        f.seek(80)
-        triangles = struct.unpack("<I", f.read(4))[0]
-    return seconds, usage.ru_maxrss / 1024.0, triangles
 
 
 def native(part: str, out: Path, repeats: int, preset: str | None = None, values: dict | None = None

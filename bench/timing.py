@@ -1,0 +1,39 @@
+"""One timed OpenSCAD export in a fresh process, shared by the benchmark scripts."""
+
+from __future__ import annotations
+
+import os
+import struct
+import subprocess
+import time
+from pathlib import Path
+
+from fourarc.render import openscad_command
+
+
+def timed_render(args: list[str], out: Path, timeout: float = 600.0) -> tuple[float, float, int]:
+    """(seconds, peak MiB, triangles) of ``openscad ... -o out args`` (binary STL).
+
+    Peak memory is the child's own maximum resident size (wait4). A run past
+    ``timeout`` is killed and reported as infinitely slow.
+    """
+    start = time.perf_counter()
+    proc = subprocess.Popen([openscad_command(), "-q", "--hardwarnings", "--export-format", "binstl", "-o", str(out),
+                             *args],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    while True:
+        pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+        if pid:
+            break
+        if time.perf_counter() - start > timeout:
+            proc.kill()
+            os.wait4(proc.pid, 0)
+            return float("inf"), float("nan"), 0
+        time.sleep(0.01)
+    seconds = time.perf_counter() - start
+    if status != 0:
+        raise SystemExit(f"bench: OpenSCAD failed on {args[-1]}: {proc.stderr.read().decode()[-400:]}")
+    with out.open("rb") as f:
+        f.seek(80)
+        triangles = struct.unpack("<I", f.read(4))[0]
+    return seconds, usage.ru_maxrss / 1024.0, triangles
