@@ -29,7 +29,7 @@ def test_table1_inputs_warn_about_the_root_and_h():
     w = d.warnings()
     assert any(x.startswith("h: the flex tooth root") for x in w)
     assert any("h_consistent" in x for x in w)
-    with pytest.raises(ParamError, match="^h: .*h >= 1.56"):
+    with pytest.raises(ParamError, match="^h: .*h >= 1.576 mm"):
         d.check_buildable()
 
 
@@ -77,3 +77,22 @@ def test_every_example_is_buildable(path):
 
 def test_an_example_has_ratio_at_least_50():
     assert max(Design(resolve(p)).results()["ratio"] for p in EXAMPLES) >= 50
+
+
+def test_the_suggested_h_really_clears_the_wall():
+    for kw in ({"df": 150.0, "zc": 152, "zf": 150}, {"zc": 20, "zf": 18, "df": 40.0}, TABLE1):
+        d = Design(validate(dict(kw, h=0.2)))
+        message = d._root_message()
+        h_min = float(message.split("h >= ")[1].split(" mm")[0])
+        fixed = Design(validate(dict(kw, h=h_min + 0.0005)))
+        assert fixed.root_margin >= 0.0, (kw, message)
+        assert Design(validate(dict(kw, h=h_min - 0.002))).root_margin < 0.0
+    assert "dedendum <=" not in Design(validate({"h": 0.0})).warnings()[-1]
+
+
+def test_strain_counts_the_rim_under_the_teeth():
+    thin, thick = Design(validate({})), Design(validate({"h": 8.0}))
+    assert thick.rim_thickness > 5 * thin.rim_thickness / 2
+    assert thick.results()["strain_max"] / thin.results()["strain_max"] == pytest.approx(
+        thick.rim_thickness / thin.rim_thickness, rel=1e-9)
+    assert any(w.startswith("wall: bending strain") for w in Design(validate({"h": 20.0})).warnings())

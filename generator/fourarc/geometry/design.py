@@ -100,6 +100,11 @@ class Design:
         """Root above the wall's outer face (root offset - wall/2); negative = root in the wall."""
         return self.flex_root_offset - 0.5 * self.inputs["wall"]
 
+    @property
+    def rim_thickness(self) -> float:
+        """What bends under the teeth: from the wall's inner face to the tooth root, at least the wall."""
+        return max(self.inputs["wall"], self.flex_root_offset + 0.5 * self.inputs["wall"])
+
     def check_buildable(self) -> None:
         """Raise for what a design report only warns about but a part cannot have."""
         if self.root_margin < 0.0:
@@ -111,10 +116,13 @@ class Design:
         m = self.mt
         ded = p.get_or("dedendum_flex", "dedendum")
         x = p["shift_flex"] if self.flex_form == "involute" else 0.0
-        h_min = 0.5 * p["wall"] + (ded - x) * m
+        # root = h - (ded - x) mt with mt = 2 (R0 + h) / Zt (eq 19) also growing with h
+        k = 2.0 * (ded - x) / self.Zt
+        h_min = (0.5 * p["wall"] + k * self.cam.R0) / (1.0 - k)
         ded_max = (p["h"] - 0.5 * p["wall"]) / m + x
+        hint = f" or a flex dedendum <= {ded_max:.3f} modules" if ded_max > 0 else ""
         return (f"the flex tooth root lies {-self.root_margin:.3f} mm inside the wall; use "
-                f"h >= {h_min:.3f} mm or a flex dedendum <= {ded_max:.3f} modules")
+                f"h >= {h_min:.3f} mm{hint}")
 
     # -- report ---------------------------------------------------------------
     def results(self) -> dict[str, Any]:
@@ -125,7 +133,7 @@ class Design:
         kp = kin.kinematic_pitch(cam, zc, Zt)
         sin_len = cam_mod.sinusoid_perimeter(p["df"], self.delta)
         radial_diff, radial_at = cam_mod.max_radial_difference(cam, p["df"], self.delta)
-        strain = kin.bending_strain(cam, p["wall"], p["material"])
+        strain = kin.bending_strain(cam, self.rim_thickness, p["material"])
         eq24 = kin.eq24_eccentricity(self.mt, zc, Zt)
         out: dict[str, Any] = {
             "i": cam_mod.ratio_i(zc, zf),
@@ -212,7 +220,8 @@ class Design:
         if self.root_margin < 0.0:
             out.append(f"h: {self._root_message()} (an error when building parts)")
         if r["strain_max"] > r["strain_limit"]:
-            out.append(f"wall: bending strain {100 * r['strain_max']:.2f} % exceeds the "
+            out.append(f"wall: bending strain {100 * r['strain_max']:.2f} % of the {self.rim_thickness:.2f} mm rim "
+                       "under the teeth exceeds the "
                        f"{p['material']} limit {100 * r['strain_limit']:.2f} %")
         if r.get("undercut"):
             out.append(f"addendum: the flex teeth (Zt = {self.Zt:.2f}) are undercut "

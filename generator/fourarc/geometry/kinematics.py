@@ -108,9 +108,12 @@ class BendingStrain:
         return max(self.arc_AB, self.arc_BC)
 
 
-def bending_strain(cam: FourArcCam, wall: float, material: str) -> BendingStrain:
-    """Surface strain (wall/2) |1/R_arc - 1/R| in each arc, against the material limit."""
-    half = 0.5 * wall
+def bending_strain(cam: FourArcCam, thickness: float, material: str) -> BendingStrain:
+    """Surface strain (t/2) |1/R_arc - 1/R| in each arc, against the material limit.
+
+    ``thickness`` t (mm) is what bends: the wall, or the thicker rim under the teeth.
+    """
+    half = 0.5 * thickness
     return BendingStrain(
         arc_AB=half * abs(1.0 / cam.R0 - 1.0 / cam.R),
         arc_BC=half * abs(1.0 / cam.R1 - 1.0 / cam.R),
