@@ -66,3 +66,15 @@ def test_json_and_scad_identical_across_hash_seeds(tmp_path):
                        capture_output=True, env=dict(os.environ, PYTHONHASHSEED=seed))
         outs.append({p.name: p.read_bytes() for p in out.iterdir()})
     assert outs[0] == outs[1] and len(outs[0]) >= 8
+
+
+def test_native_render_keeps_an_old_file_when_openscad_fails(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "keep.stl"
+    out.write_bytes(b"old")
+    fake = _fake_openscad(tmp_path, 'while [ $# -gt 1 ]; do [ "$1" = "-o" ] && o=$2; shift; done\n'
+                          'printf PARTIAL > "$o"\necho "ERROR: Assertion failed" >&2\nexit 1\n')
+    monkeypatch.setenv("FOURARC_OPENSCAD", str(fake))
+    assert main(["scad", "render", "--preset", "robot_joint_40", "--part", "flex_spline", "-o", str(out)]) == 1
+    assert out.read_bytes() == b"old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fake-openscad", "keep.stl"]
+    assert "Assertion failed" in capsys.readouterr().err

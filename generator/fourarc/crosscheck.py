@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .parts import csg
+from .parts import mesh as parts_mesh
 
 #: Chordal tolerance (mm) of the B-rep tessellation used for the symmetric difference.
 TESSELLATION_MM = 1e-3
@@ -155,8 +156,7 @@ def mesh_area(mesh: Mesh) -> float:
 
 
 def mesh_volume(mesh: Mesh) -> float:
-    v, t = mesh.vertices, mesh.triangles
-    return float(np.einsum("ij,ij->i", v[t[:, 0]], np.cross(v[t[:, 1]], v[t[:, 2]])).sum() / 6.0)
+    return parts_mesh.mesh_volume(mesh.vertices, mesh.triangles)
 
 
 def is_watertight(mesh: Mesh) -> bool:

@@ -11,8 +11,11 @@ import shutil
 import subprocess
 import tempfile
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+
+from .files import umask
 
 INSTALL_HINT = "install it with: apt-get install openscad (Debian; or run `make print`, which does)"
 FORMATS = {"stl": "binstl", "3mf": "3mf"}
@@ -29,12 +32,6 @@ class RenderResult:
     size: int
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 def openscad_command() -> str:
     """The OpenSCAD executable: $FOURARC_OPENSCAD, else `openscad` on PATH."""
     exe = os.environ.get("FOURARC_OPENSCAD") or shutil.which("openscad")
@@ -43,30 +40,35 @@ def openscad_command() -> str:
     return exe
 
 
-def _run(cmd: list[str], what: str, timeout: float) -> None:
+def _run(cmd: list[str], what: str, timeout: float, error_text_fails: bool = False) -> None:
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     except FileNotFoundError:
         raise RenderError(f"{what}: {cmd[0]} not found; {INSTALL_HINT}") from None
     except subprocess.TimeoutExpired:
         raise RenderError(f"{what}: OpenSCAD took longer than {timeout:.0f} s") from None
-    if proc.returncode != 0:
+    # a PNG export exits 0 even when an assert stopped the model (2021.01): look for ERROR too
+    if proc.returncode != 0 or (error_text_fails and "ERROR:" in proc.stderr):
         lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
         detail = next((ln for ln in lines if "ERROR" in ln or "WARNING" in ln), lines[-1] if lines else "")
         raise RenderError(f"{what}: OpenSCAD failed (exit {proc.returncode}): {detail.strip()[:300]}")
 
 
-def export(scad: Path, out: Path, fmt: str = "stl", timeout: float = 600.0) -> RenderResult:
-    """Render ``scad`` to ``out`` (STL as binary, or 3MF) with --hardwarnings."""
+def export(scad: Path, out: Path, fmt: str = "stl", timeout: float = 600.0,
+           extra: Sequence[str] = ()) -> RenderResult:
+    """Render ``scad`` to ``out`` (STL as binary, or 3MF, OFF...) with --hardwarnings.
+
+    ``extra`` goes before the input file (for instance ``-p sets.json -P NAME -D v=1``).
+    """
     exe = openscad_command()
     out.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=f".{fmt}", dir=out.parent)
-    os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; outputs get the usual permissions
+    os.fchmod(fd, 0o666 & ~umask())  # mkstemp makes 0600; outputs get the usual permissions
     os.close(fd)
     start = time.perf_counter()
     try:
-        _run([exe, "--hardwarnings", "-q", "--export-format", FORMATS[fmt], "-o", tmp, str(scad.resolve())],
-             scad.stem, timeout)
+        _run([exe, "--hardwarnings", "-q", "--export-format", FORMATS.get(fmt, fmt), *extra, "-o", tmp,
+              str(scad.resolve())], scad.stem, timeout)
         if Path(tmp).stat().st_size == 0:
             raise RenderError(f"{scad.stem}: OpenSCAD wrote an empty file")
         os.replace(tmp, out)
@@ -76,7 +78,8 @@ def export(scad: Path, out: Path, fmt: str = "stl", timeout: float = 600.0) -> R
 
 
 def png(scad: Path, out: Path, size: tuple[int, int] = (800, 600), camera: str | None = None,
-        defines: dict[str, str] | None = None, timeout: float = 300.0) -> RenderResult:
+        defines: dict[str, str] | None = None, timeout: float = 300.0, extra: Sequence[str] = (),
+        full_render: bool = False) -> RenderResult:
     """A preview PNG; OpenSCAD needs a display for PNGs, so this runs it under xvfb-run."""
     exe = openscad_command()
     xvfb = shutil.which("xvfb-run")
@@ -86,11 +89,12 @@ def png(scad: Path, out: Path, size: tuple[int, int] = (800, 600), camera: str |
     fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=".png", dir=out.parent)
     os.close(fd)
     view = (["--camera", camera] if camera else []) + ["--viewall", "--autocenter"]
-    extra = [arg for k, v in (defines or {}).items() for arg in ("-D", f"{k}={v}")]
+    defs = [arg for k, v in (defines or {}).items() for arg in ("-D", f"{k}={v}")]
     start = time.perf_counter()
     try:
         _run([xvfb, "-a", exe, "-q", *view, "--imgsize", f"{size[0]},{size[1]}", "--colorscheme", "Tomorrow",
-              *extra, "-o", tmp, str(scad.resolve())], out.stem, timeout)
+              *(["--render"] if full_render else []), *defs, *extra, "-o", tmp, str(scad.resolve())],
+             out.stem, timeout, error_text_fails=True)
         os.replace(tmp, out)
     finally:
         Path(tmp).unlink(missing_ok=True)

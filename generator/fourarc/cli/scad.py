@@ -17,8 +17,9 @@ from pathlib import Path
 
 from . import EnvironmentFault, UsageError
 
-#: The repository this package was installed from (editable install), used by default.
-REPO_ROOT = Path(__file__).resolve().parents[3]
+#: The repository this package was installed from (editable install), else the working directory.
+_SOURCE_ROOT = Path(__file__).resolve().parents[3]
+REPO_ROOT = _SOURCE_ROOT if (_SOURCE_ROOT / "scad" / "fourarc.scad").is_file() else Path.cwd()
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -52,24 +53,16 @@ def preset_names(root: Path) -> list[str]:
         raise EnvironmentFault(f"cannot read the presets {path}: {err}") from None
 
 
-def render_command(root: Path, preset: str, part: str, out: Path) -> list[str]:
-    """The OpenSCAD command line for one preset and part (absolute paths, --hardwarnings for meshes)."""
-    from ..emit.customizer import ENTRY_NAME, PART_CHOICES, PRESETS_NAME
-    from ..render import FORMATS, openscad_command
+def preset_args(root: Path, preset: str, part: str) -> list[str]:
+    """OpenSCAD arguments selecting a checked preset and part of the entry file."""
+    from ..emit.customizer import PART_CHOICES, PRESETS_NAME
 
     names = preset_names(root)
     if preset not in names:
         raise UsageError(f"--preset: no parameter set {preset!r} in scad/{PRESETS_NAME} (have: {', '.join(names)})")
     if part not in PART_CHOICES:
         raise UsageError(f"--part: {part!r} is not one of {', '.join(PART_CHOICES)}")
-    fmt = out.suffix.lower().lstrip(".")
-    cmd = [openscad_command()]
-    if fmt == "png":
-        cmd += ["--viewall", "--autocenter", "--imgsize", "1000,750", "--colorscheme", "Tomorrow", "--render"]
-    else:
-        cmd += ["--hardwarnings", "--export-format", FORMATS.get(fmt, fmt)]
-    return cmd + ["-q", "-p", str((root / "scad" / PRESETS_NAME).resolve()), "-P", preset,
-                  "-D", f'part="{part}"', "-o", str(out.resolve()), str((root / "scad" / ENTRY_NAME).resolve())]
+    return ["-p", str((root / "scad" / PRESETS_NAME).resolve()), "-P", preset, "-D", f'part="{part}"']
 
 
 def run_generate(args: argparse.Namespace) -> int:
@@ -102,31 +95,18 @@ def run_presets(args: argparse.Namespace) -> int:
 
 
 def run_render(args: argparse.Namespace) -> int:
-    import shutil
-    import subprocess
-    import time
+    from ..emit.customizer import ENTRY_NAME
+    from ..render import RenderError, export, png
 
-    from ..render import RenderError
-
-    try:
-        cmd = render_command(args.root, args.preset, args.part, args.out)
+    extra = preset_args(args.root, args.preset, args.part)
+    entry = args.root / "scad" / ENTRY_NAME
+    fmt = args.out.suffix.lower().lstrip(".")
+    try:  # both write a temporary sibling and rename: a failure leaves any old file as it was
+        if fmt == "png":
+            res = png(entry, args.out, size=(1000, 750), extra=extra, full_render=True)
+        else:
+            res = export(entry, args.out, fmt, extra=extra)
     except RenderError as err:
-        raise EnvironmentFault(str(err)) from None
-    if args.out.suffix.lower() == ".png":
-        xvfb = shutil.which("xvfb-run")
-        if not xvfb:
-            raise EnvironmentFault("xvfb-run not found; install it with: apt-get install xvfb xauth")
-        cmd = [xvfb, "-a", *cmd]
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    start = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    seconds = time.perf_counter() - start
-    # a PNG export exits 0 even when an assert stopped the model (2021.01): look for ERROR too
-    if proc.returncode != 0 or "ERROR:" in proc.stderr:
-        lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
-        detail = next((ln for ln in lines if "ERROR" in ln or "WARNING" in ln), lines[-1] if lines else "")
-        args.out.unlink(missing_ok=True)
-        raise EnvironmentFault(f"{args.preset}/{args.part}: OpenSCAD failed (exit {proc.returncode}): "
-                               f"{detail.strip()[:300]}")
-    print(f"{args.out} ({seconds:.2f} s)")
+        raise EnvironmentFault(f"{args.preset}/{args.part}: {err}") from None
+    print(f"{res.path} ({res.seconds:.2f} s)")
     return 0
