@@ -133,7 +133,8 @@ def test_print_names_the_part_when_openscad_fails(tmp_path, monkeypatch, capsys)
     err = capsys.readouterr().err
     assert "part flex_spline" in err and "CGAL error" in err
     stl_dir = tmp_path / "stl" / "robot_joint_40"
-    assert sorted(p.name for p in stl_dir.iterdir()) == ["wave_generator.stl"]
+    assert not stl_dir.exists()  # all or nothing: no mix of new and missing parts
+    assert [p.name for p in (tmp_path / "stl").iterdir()] == []
 
 
 def test_hostile_title_is_escaped(tmp_path):
@@ -181,3 +182,14 @@ def test_outputs_get_ordinary_permissions(tmp_path):
         os.umask(old)
     for path in [*(tmp_path / "scad").rglob("*.*"), *(tmp_path / "stl").rglob("*.stl")]:
         assert stat.S_IMODE(path.stat().st_mode) == 0o644, path
+
+
+def test_a_modified_design_gets_its_own_name(tmp_path, capsys):
+    assert main(["print", "--build-dir", str(tmp_path), "--df", "96"]) == 0
+    folders = [p.name for p in (tmp_path / "stl").iterdir()]
+    assert len(folders) == 1 and folders[0].startswith("robot_joint_40-") and len(folders[0]) == 23
+    header = (tmp_path / "scad" / folders[0] / "flex_spline.scad").read_text().splitlines()[1]
+    assert header == f"// design: {folders[0]}"
+    # the same overrides give the same name; the unmodified design keeps its own
+    from fourarc.params.config import design_name
+    assert design_name(None, {"df": 96.0}) == folders[0] and design_name(None, {}) == "robot_joint_40"

@@ -34,9 +34,15 @@ def test_an_old_stl_survives_a_failed_render(tmp_path, monkeypatch, capsys):
     assert main(["print", "--build-dir", str(tmp_path)]) == 0
     stl = tmp_path / "stl" / "robot_joint_40" / "flex_spline.stl"
     before = stl.read_bytes()
-    monkeypatch.setenv("FOURARC_OPENSCAD", str(_fake_openscad(tmp_path, "echo 'ERROR: out of memory' >&2\nexit 1\n")))
-    assert main(["print", "--build-dir", str(tmp_path), "--zc", "84", "--zf", "82"]) == 1
+    # fails on the housing, after the first four parts rendered: none of the old meshes changes
+    fake = _fake_openscad(tmp_path, 'for a; do last=$a; done\ncase "$last" in *housing*) '
+                          "echo 'ERROR: out of memory' >&2; exit 1;; esac\nexec openscad \"$@\"\n")
+    monkeypatch.setenv("FOURARC_OPENSCAD", str(fake))
+    olds = {p.name: p.read_bytes() for p in stl.parent.iterdir()}
+    assert main(["print", "--build-dir", str(tmp_path), "--fn", "48", "--set", "title=x"]) == 1
+    assert main(["print", "--build-dir", str(tmp_path)]) == 1
     assert stl.read_bytes() == before
+    assert {p.name: p.read_bytes() for p in stl.parent.iterdir()} == olds
     assert not [p for p in stl.parent.iterdir() if p.name.startswith(".")]
 
 

@@ -57,7 +57,7 @@ def inputs_from(args: argparse.Namespace) -> tuple[Inputs, str]:
         if text is not None:
             overrides[p.name] = parse_text(p, text)
     overrides.update(parse_sets(args.set))
-    return resolve(args.config, overrides), design_name(args.config)
+    return resolve(args.config, overrides), design_name(args.config, overrides)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from ..params.schema import ParamError
@@ -23,8 +24,9 @@ def add_strict_option(parser: argparse.ArgumentParser) -> None:
                         help="fail (exit 2, nothing written) when the simulated teeth interfere")
 
 
-def write_design(args: argparse.Namespace, out: Path) -> tuple[str, list[Path]]:
-    """Validate, generate and write; nothing is written unless the design builds."""
+def write_design(args: argparse.Namespace, out: Path | Callable[[str], Path]) -> tuple[str, list[Path]]:
+    """Validate, generate and write to ``out`` (or ``out(design name)``); nothing is written
+    unless the design builds."""
     from ..build import generate_files
     from ..files import write_files
     from ..geometry.design import Design
@@ -39,6 +41,8 @@ def write_design(args: argparse.Namespace, out: Path) -> tuple[str, list[Path]]:
         raise ParamError("tooth", f"interference (--strict): {check.warnings[0].removeprefix('tooth: ')}")
     for warning in [*design.warnings(), *check.warnings]:
         print(f"warning: {warning}", file=sys.stderr)
+    if callable(out):
+        out = out(name)
     try:
         return name, write_files(out, files)
     except OSError as err:

@@ -21,14 +21,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..params.config import design_name
     from ..parts.drive import PART_NAMES
     from ..render import RenderError, png
 
-    name = design_name(args.config)
+    name, written = write_design(args, lambda name: Path("build") / "scad" / name)
+    scad_dir = written[0].parent
     out = Path(args.out) if args.out else Path("build") / "images" / name
-    scad_dir = Path("build") / "scad" / name
-    write_design(args, scad_dir)
     jobs = [(part, {}, None) for part in PART_NAMES]
     jobs.append(("assembly", {"explode": f"{args.explode:g}"}, ASSEMBLY_CAMERA))
     for part, defines, camera in jobs:

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 from . import EnvironmentFault, add_design_options
@@ -28,22 +31,30 @@ def run(args: argparse.Namespace) -> int:
         openscad_command()
     except RenderError as err:
         raise EnvironmentFault(str(err)) from None
-    from ..params.config import design_name
-
-    scad_dir = root / "scad" / design_name(args.config)
-    name, _ = write_design(args, scad_dir)
+    name, written = write_design(args, lambda name: root / "scad" / name)
+    scad_dir = written[0].parent
     out_dir = root / args.format / name
-    total_size, total_time = 0, 0.0
-    for k, part in enumerate(PART_NAMES, 1):
-        print(f"[{k}/{len(PART_NAMES)}] {name}/{part} ...", end=" ", flush=True)
-        try:
-            res = export(scad_dir / f"{part}.scad", out_dir / f"{part}.{args.format}", args.format)
-        except RenderError as err:
-            print("failed")
-            raise EnvironmentFault(f"part {part}: {err}") from None
-        total_size += res.size
-        total_time += res.seconds
-        print(f"{res.seconds:.2f} s, {res.size / 1024:.0f} KiB -> {res.path}")
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    # render into a staging folder and move in only when every part rendered:
+    # a failure leaves the previous meshes of this design as they were
+    staging = Path(tempfile.mkdtemp(prefix=f".{name}.", dir=out_dir.parent))
+    try:
+        total_size, total_time = 0, 0.0
+        for k, part in enumerate(PART_NAMES, 1):
+            print(f"[{k}/{len(PART_NAMES)}] {name}/{part} ...", end=" ", flush=True)
+            try:
+                res = export(scad_dir / f"{part}.scad", staging / f"{part}.{args.format}", args.format)
+            except RenderError as err:
+                print("failed")
+                raise EnvironmentFault(f"part {part}: {err}") from None
+            total_size += res.size
+            total_time += res.seconds
+            print(f"{res.seconds:.2f} s, {res.size / 1024:.0f} KiB")
+        out_dir.mkdir(exist_ok=True)
+        for part in PART_NAMES:
+            os.replace(staging / f"{part}.{args.format}", out_dir / f"{part}.{args.format}")
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
     print(f"{name}: {len(PART_NAMES)} parts, {total_size / 1024:.0f} KiB in {out_dir} "
           f"(OpenSCAD {total_time:.2f} s)")
     return 0

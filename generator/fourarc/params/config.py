@@ -6,6 +6,8 @@ here is evaluated as code.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import tomllib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -65,6 +67,12 @@ def resolve(config: str | Path | None = None, overrides: Mapping[str, Any] | Non
     return validate(values)
 
 
-def design_name(config: str | Path | None) -> str:
-    """The design's name: its config file's stem, or the default design's."""
-    return Path(config).stem if config is not None else DEFAULT_DESIGN
+def design_name(config: str | Path | None, overrides: Mapping[str, Any] | None = None) -> str:
+    """The design's name: its config file's stem (or the default design's), and when
+    parameters were overridden a short hash of them, so a modified design never takes
+    the unmodified one's name or output folder."""
+    stem = Path(config).stem if config is not None else DEFAULT_DESIGN
+    if not overrides:
+        return stem
+    canonical = json.dumps(sorted(overrides.items()), default=str)
+    return f"{stem}-{hashlib.sha256(canonical.encode()).hexdigest()[:8]}"
