@@ -55,6 +55,7 @@ def test_printed_cam_sits_inside_the_flex_bore_by_the_clearance():
     (dict(housing_bolt_hole=9.0), "housing_bolt_hole"),
     (dict(bearing="61808", band_width=5.0, df=53.0), "band_width"),
     (dict(h=0.5), "h"),
+    (dict(head_clearance=2.0), "head_clearance"),
 ])
 def test_unbuildable_designs_name_the_parameter(kw, name):
     with pytest.raises(ParamError) as err:

@@ -67,6 +67,16 @@ def _ring(inner_d: float, outer_d: float, z0: float, height: float, segments: in
     return (outer - inner).translate([0, 0, z0])
 
 
+def _overlaps(solid: m3d.Manifold, others: Mapping[str, m3d.Manifold]) -> dict[str, float]:
+    """Overlap volume (mm^3) of ``solid`` with each of ``others`` that it really enters."""
+    found = {name: (other ^ solid).volume() for name, other in others.items()}
+    return {name: v for name, v in found.items() if v > COLLISION_MM3}
+
+
+def _amounts(hits: Mapping[str, float]) -> str:
+    return ", ".join(f"{name} ({v:.2f} mm^3)" for name, v in hits.items())
+
+
 def _balls(race, extra: float = 0.0) -> m3d.Manifold:
     balls = []
     for k in range(race.count):
@@ -157,8 +167,8 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
                      ).translate([x, y, z0])
             head_z = z_head - M3H if direction > 0 else z_head
             head = m3d.Manifold.cylinder(M3H, 0.5 * bom.M3_HEAD[0], -1.0, 24).translate([x, y, head_z])
-            blocked = [n for n in s.through if (solids[n] ^ shank).volume() > COLLISION_MM3]
-            head_hits = [n for n in names if (solids[n] ^ head).volume() > COLLISION_MM3]
+            blocked = _overlaps(shank, {n: solids[n] for n in s.through})
+            head_hits = _overlaps(head, solids)
             if s.into == "motor":
                 engaged = s.length - s.clamp  # the motor's own thread, not modelled
             else:
@@ -168,9 +178,9 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
                    "blocked_by": blocked, "head_hits": head_hits, "engagement_mm": engaged}
             screw_rows.append(row)
             if blocked:
-                problems.append(f"{s.role} screw at ({x:.1f}, {y:.1f}) is blocked by {', '.join(blocked)}")
+                problems.append(f"{s.role} screw at ({x:.1f}, {y:.1f}) is blocked by {_amounts(blocked)}")
             if head_hits:
-                problems.append(f"{s.role} screw head at ({x:.1f}, {y:.1f}) hits {', '.join(head_hits)}")
+                problems.append(f"{s.role} screw head at ({x:.1f}, {y:.1f}) hits {_amounts(head_hits)}")
             if engaged < bom.MIN_ENGAGEMENT - 0.1:
                 problems.append(f"{s.role} screw at ({x:.1f}, {y:.1f}) bites only {engaged:.2f} mm of thread")
 

@@ -99,7 +99,12 @@ def _text(name: str, design, obj: dict, cam: str) -> str:
     p = design.inputs
     period = 360.0 / p["zc"]
     worst = obj["worst"]
-    verdict = "INTERFERES" if obj["max_penetration_mm"] > INTERFERENCE_MM else "meshes"
+    if obj["max_penetration_mm"] > INTERFERENCE_MM:
+        verdict = "INTERFERES"
+    elif obj["teeth_in_contact"]["max"] == 0:
+        verdict = "no tooth ever touches: all backlash is slop"
+    else:
+        verdict = "meshes"
     c = p["clearance"]
     rows = [
         f"fourarc simulate '{name}': {cam} cam, tooth={p['tooth']}, {obj['steps']} steps over one mesh "

@@ -34,6 +34,7 @@ NEMA17_BOLT_SQUARE = 31.0
 PART_NAMES = ("wave_generator", "flex_spline", "circular_spline", "motor_mount", "housing",
               "output_flange", "end_cover")
 CAM_SEGMENTS = 360
+MOTOR_SCREW_HEAD = 3.0  # M3 socket head height, mm
 
 
 @dataclass(frozen=True)
@@ -87,6 +88,9 @@ def layout(design: Design) -> Layout:
         raise ParamError("housing_bolt_hole", f"{p['housing_bolt_hole']} mm does not fit in a "
                          f"{p['housing_wall']} mm housing wall")
     _check_shaft(design, cam_offset)
+    if p["head_clearance"] < MOTOR_SCREW_HEAD + 0.5:
+        raise ParamError("head_clearance", f"{p['head_clearance']:g} mm leaves no room under the cam for the "
+                         f"motor screws' {MOTOR_SCREW_HEAD:g} mm heads (needs {MOTOR_SCREW_HEAD + 0.5:g} mm)")
     return Layout(cup_length=cup, wall_in=wall_in, wall_out=wall_out, bolt_circle=bolt_circle,
                   cam_offset=cam_offset, housing_d=housing_d, housing_bolt_circle=housing_bolt_circle,
                   band_z=p["mount_thickness"] + p["head_clearance"], bearing_width=bearing_width)
