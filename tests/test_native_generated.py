@@ -42,7 +42,9 @@ def _close(a, b, path="") -> list[str]:
 
 
 def test_generated_files_are_up_to_date():
-    for path, text in customizer.generated_files(ROOT).items():
+    library_text = (ROOT / "scad" / "fourarc.scad").read_text(encoding="utf-8")
+    configs = sorted((ROOT / "examples").glob("*.toml"))
+    for path, text in customizer.generated_files(ROOT, library_text, configs).items():
         assert path.is_file(), f"{path} is missing; {HINT}"
         on_disk = path.read_text(encoding="utf-8")
         if path == VECTORS:

@@ -69,7 +69,12 @@ def run_generate(args: argparse.Namespace) -> int:
     from ..emit.customizer import generated_files
     from ..files import write_atomic
 
-    files = generated_files(args.root)
+    library = args.root / "scad" / "fourarc.scad"
+    try:
+        library_text = library.read_text(encoding="utf-8")
+    except OSError as err:
+        raise EnvironmentFault(f"cannot read {library}: {err.strerror or err}") from None
+    files = generated_files(args.root, library_text, sorted((args.root / "examples").glob("*.toml")))
     stale = [path for path, text in files.items()
              if not path.is_file() or path.read_text(encoding="utf-8") != text]
     if args.check:

@@ -248,7 +248,8 @@ def _design_case(name: str, design: Design) -> dict[str, Any]:
 
 
 def _native_inputs(config: Path):
-    """An example as the native library can draw it: a conjugate pair becomes its flex tooth form."""
+    """An example with point-list twins on both sides: a conjugate ring (drawn natively as a 2-D
+    union, with no point list to compare) becomes its flex tooth form for the vectors."""
     inputs = resolve(config)
     if inputs["tooth"] not in ("involute", "cycloid"):
         inputs = resolve(config, {"tooth": inputs["flex_tooth"]})
@@ -258,8 +259,8 @@ def _native_inputs(config: Path):
 def agreement_vectors(configs: Sequence[Path]) -> dict[str, Any]:
     """Inputs -> design numbers, frames, tooth layouts and outlines, from the Python side.
 
-    One design case per example (conjugate examples with ``tooth = flex_tooth``, the
-    form the native library draws) and the :data:`EXTRA_CAMS`.
+    One design case per example (conjugate examples with ``tooth = flex_tooth``: the
+    native conjugate ring is compared by the parts' tests instead) and the :data:`EXTRA_CAMS`.
     """
     designs = [_design_case(Path(c).stem, Design(_native_inputs(Path(c))))
                for c in sorted(configs, key=lambda c: Path(c).stem)]
@@ -273,12 +274,12 @@ def vectors_json(configs: Sequence[Path]) -> str:
     return json.dumps(agreement_vectors(configs), separators=(",", ":"), allow_nan=False) + "\n"
 
 
-def generated_files(root: Path) -> dict[Path, str]:
-    """Every file `fourarc scad` writes, by path, from the schema and ``root/examples``."""
-    configs = sorted((root / "examples").glob("*.toml"))
+def generated_files(root: Path, library_text: str, configs: Sequence[Path]) -> dict[Path, str]:
+    """Every file `fourarc scad` writes, by path under ``root``: formatted from the schema, the
+    example configs and the library's current text (the caller reads those)."""
     library = root / "scad" / "fourarc.scad"
     return {
-        library: update_library(library.read_text(encoding="utf-8")),
+        library: update_library(library_text),
         root / "scad" / ENTRY_NAME: entry_file(),
         root / "scad" / PRESETS_NAME: presets_json(configs),
         root / "tests" / "vectors" / VECTORS_NAME: vectors_json(configs),
