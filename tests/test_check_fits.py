@@ -12,7 +12,7 @@ from fourarc.geometry.design import Design
 from fourarc.params.config import resolve
 from fourarc.params.schema import ParamError, validate
 from fourarc.parts import bom, drive
-from fourarc.parts.output import MIN_ENGAGEMENT, output_stack
+from fourarc.parts.output import MIN_ENGAGEMENT
 from fourarc.render import export
 
 
@@ -82,7 +82,7 @@ def test_bom_covers_every_part_hole_and_seat(path):
     assert counts == {"housing": p["housing_bolts"], "end cover": p["cover_bolts"],
                       "output flange": p["output_bolts"], "motor": 4}
     lay = drive.layout(design)
-    out = output_stack(design, lay)
+    out = lay.output
     assert any(out.bearing.name in item.item for item in b.bought)   # the seat has its bearing
 
 
@@ -97,7 +97,7 @@ def test_printed_ball_race_assembles_and_holds_its_balls(tmp_path):
     assert report.ok, report.problems
     ball_contacts = {lower for lower, upper, ok in report.contacts if upper == "balls" and ok}
     assert ball_contacts == {"output_flange", "housing", "end_cover"}
-    race = output_stack(design, drive.layout(design)).race
+    race = drive.layout(design).output.race
     # the balls fit round their circle, and the split race keeps them: the gap between
     # hub and outer race at the split plane is narrower than a ball
     assert race.count * race.ball < math.pi * race.pitch_d

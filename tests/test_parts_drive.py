@@ -9,7 +9,7 @@ from fourarc.geometry.design import Design
 from fourarc.params.config import resolve
 from fourarc.params.schema import ParamError, validate
 from fourarc.parts import csg, drive, measure
-from fourarc.parts.bearings import BEARINGS_618
+from fourarc.params.bearings import BEARINGS_618
 
 
 def build(**kw):

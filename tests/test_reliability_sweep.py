@@ -18,7 +18,7 @@ from fourarc.build import generate_files
 from fourarc.geometry.design import Design
 from fourarc.params.schema import ParamError, validate
 from fourarc.parts import drive, measure
-from fourarc.parts.bearings import BEARINGS_618
+from fourarc.params.bearings import BEARINGS_618
 from stl import render_stl
 
 SWEEP = int(os.environ.get("FOURARC_SWEEP", "30"))

@@ -22,7 +22,6 @@ from numpy.typing import NDArray
 
 from .geometry.design import Design
 from .parts import bom, drive
-from .parts.output import output_stack
 
 COLLISION_MM3 = 1e-3
 NUDGE = 0.05
@@ -97,11 +96,10 @@ def _bought_solids(out) -> tuple[dict[str, m3d.Manifold], tuple[tuple[str, str],
                    ("output_flange", "output_bearing_inner_ring"))
 
 
-def _screw_sites(design: Design) -> dict[str, tuple[list[tuple[float, float]], float, float]]:
+def _screw_sites(design: Design, lay: drive.Layout) -> dict[str, tuple[list[tuple[float, float]], float, float]]:
     """Per screw role: xy positions, z of the head face, and direction (+1 up, -1 down)."""
     p = design.inputs
-    lay = drive.layout(design)
-    out = output_stack(design, lay)
+    out = lay.output
 
     def ring(count, d, start):
         return [(0.5 * d * math.cos(math.radians(start + 360.0 * k / count)),
@@ -120,14 +118,13 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
     """Run every check on rendered meshes ``{part: (vertices, faces)}`` in print orientation."""
     p = design.inputs
     lay = drive.layout(design)
-    out = output_stack(design, lay)
+    out = lay.output
     where = drive.placements(design, lay)
     solids = {name: place(manifold(*meshes[name]), where[name]) for name in drive.PART_NAMES}
     bought, stacked = _bought_solids(out)
     problems: list[str] = []
 
     collisions = []
-    names = list(solids)
     bodies = dict(solids, **bought)
     keys = list(bodies)
     for i, a in enumerate(keys):
@@ -157,8 +154,9 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
                 problems.append(f"the balls do not run in the {part}'s groove")
 
     screw_rows = []
-    for s in bom.screws(design):
-        sites, z_head, direction = _screw_sites(design)[s.role]
+    all_sites = _screw_sites(design, lay)
+    for s in bom.screws(design, lay):
+        sites, z_head, direction = all_sites[s.role]
         for x, y in sites:
             z0 = z_head if direction > 0 else z_head - s.length
             shank = m3d.Manifold.cylinder(s.length, 0.5 * SHANK_D, -1.0, 24).translate([x, y, z0])

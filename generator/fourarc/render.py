@@ -9,13 +9,12 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
-import tempfile
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from .files import umask
+from .files import staged
 
 INSTALL_HINT = "install it with: apt-get install openscad (Debian; or run `make print`, which does)"
 FORMATS = {"stl": "binstl", "3mf": "3mf"}
@@ -61,19 +60,12 @@ def export(scad: Path, out: Path, fmt: str = "stl", timeout: float = 600.0,
     ``extra`` goes before the input file (for instance ``-p sets.json -P NAME -D v=1``).
     """
     exe = openscad_command()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=f".{fmt}", dir=out.parent)
-    os.fchmod(fd, 0o666 & ~umask())  # mkstemp makes 0600; outputs get the usual permissions
-    os.close(fd)
     start = time.perf_counter()
-    try:
-        _run([exe, "--hardwarnings", "-q", "--export-format", FORMATS.get(fmt, fmt), *extra, "-o", tmp,
+    with staged(out) as tmp:
+        _run([exe, "--hardwarnings", "-q", "--export-format", FORMATS.get(fmt, fmt), *extra, "-o", str(tmp),
               str(scad.resolve())], scad.stem, timeout)
-        if Path(tmp).stat().st_size == 0:
+        if tmp.stat().st_size == 0:
             raise RenderError(f"{scad.stem}: OpenSCAD wrote an empty file")
-        os.replace(tmp, out)
-    finally:
-        Path(tmp).unlink(missing_ok=True)
     return RenderResult(out, time.perf_counter() - start, out.stat().st_size)
 
 
@@ -85,17 +77,11 @@ def png(scad: Path, out: Path, size: tuple[int, int] = (800, 600), camera: str |
     xvfb = shutil.which("xvfb-run")
     if not xvfb:
         raise RenderError("xvfb-run not found; install it with: apt-get install xvfb xauth")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=".png", dir=out.parent)
-    os.close(fd)
     view = (["--camera", camera] if camera else []) + ["--viewall", "--autocenter"]
     defs = [arg for k, v in (defines or {}).items() for arg in ("-D", f"{k}={v}")]
     start = time.perf_counter()
-    try:
+    with staged(out) as tmp:
         _run([xvfb, "-a", exe, "-q", *view, "--imgsize", f"{size[0]},{size[1]}", "--colorscheme", "Tomorrow",
-              *(["--render"] if full_render else []), *defs, *extra, "-o", tmp, str(scad.resolve())],
+              *(["--render"] if full_render else []), *defs, *extra, "-o", str(tmp), str(scad.resolve())],
              out.stem, timeout, error_text_fails=True)
-        os.replace(tmp, out)
-    finally:
-        Path(tmp).unlink(missing_ok=True)
     return RenderResult(out, time.perf_counter() - start, out.stat().st_size)

@@ -7,7 +7,6 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from ..params.schema import ParamError
 from . import EnvironmentFault, add_design_options, inputs_from
 
 
@@ -37,8 +36,8 @@ def write_design(args: argparse.Namespace, out: Path | Callable[[str], Path]) ->
     design = Design(inputs)
     files = generate_files(design, name)  # raises ParamError before any write
     check = check_mesh(design)  # the engagement simulation's design check (section 4)
-    if getattr(args, "strict", False) and check.interferes:
-        raise ParamError("tooth", f"interference (--strict): {check.warnings[0].removeprefix('tooth: ')}")
+    if getattr(args, "strict", False):
+        check.require_no_interference()
     for warning in [*design.warnings(), *check.warnings]:
         print(f"warning: {warning}", file=sys.stderr)
     if callable(out):

@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..params.schema import ParamError
 from . import add_design_options, inputs_from
 
 
@@ -34,8 +33,8 @@ def run(args: argparse.Namespace) -> int:
     design = Design(inputs)
     design.flex_tooth, design.circular_space  # noqa: B018 - impossible teeth are input errors
     check = check_mesh(design)
-    if args.strict and check.interferes:
-        raise ParamError("tooth", f"interference (--strict): {check.warnings[0].removeprefix('tooth: ')}")
+    if args.strict:
+        check.require_no_interference()
     if args.json:
         obj = design_object(design)
         obj["warnings"].extend(check.warnings)

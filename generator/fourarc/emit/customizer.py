@@ -23,7 +23,7 @@ from ..geometry import outlines
 from ..geometry.design import Design
 from ..params.config import resolve
 from ..params.schema import PARAMS, Param
-from ..parts.bearings import BEARINGS_618
+from ..params.bearings import BEARINGS_618
 from .openscad import comment_text, scad_string
 
 #: Part names of the entry file's ``part`` drop-down.

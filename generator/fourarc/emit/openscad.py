@@ -78,24 +78,23 @@ def _shape(shape: csg.Shape, pad: str) -> str:
     raise TypeError(f"unknown shape {type(shape).__name__}")
 
 
-def _points_of(shape: csg.Shape) -> Iterable[csg.Points]:
-    if isinstance(shape, csg.Polygon):
-        yield shape.outline
-    elif isinstance(shape, (csg.Offset, csg.RingOf)):
-        yield from _points_of(shape.child)
+def _nodes(shape: csg.Shape) -> Iterable[csg.Shape]:
+    """Every node of a 2-D shape tree, depth first."""
+    yield shape
+    if isinstance(shape, (csg.Offset, csg.RingOf)):
+        yield from _nodes(shape.child)
     elif isinstance(shape, csg.Difference):
         for s in (shape.first, *shape.rest):
-            yield from _points_of(s)
+            yield from _nodes(s)
 
 
-def _uses_shaft(shape: csg.Shape) -> bool:
-    if isinstance(shape, csg.Shaft):
-        return True
-    if isinstance(shape, (csg.Offset, csg.RingOf)):
-        return _uses_shaft(shape.child)
-    if isinstance(shape, csg.Difference):
-        return any(_uses_shaft(s) for s in (shape.first, *shape.rest))
-    return False
+def _points_of(shape: csg.Shape) -> Iterable[csg.Points]:
+    return (node.outline for node in _nodes(shape) if isinstance(node, csg.Polygon))
+
+
+def _uses_shaft(part: csg.Part) -> bool:
+    body = part.body
+    return not isinstance(body, csg.Mesh) and any(isinstance(n, csg.Shaft) for n in _nodes(body.shape))
 
 
 def part_module(part: csg.Part) -> str:
@@ -171,7 +170,7 @@ def header(part_title: str, design_name: str, summary: Sequence[str], notes: Seq
 
 def part_file(part: csg.Part, design_name: str, title: str, summary: Sequence[str], fn: int) -> str:
     """A whole self-contained .scad file for one printable part."""
-    shaft = SHAFT_MODULE + "\n" if not isinstance(part.body, csg.Mesh) and _uses_shaft(part.body.shape) else ""
+    shaft = SHAFT_MODULE + "\n" if _uses_shaft(part) else ""
     return (header(part.title, design_name, summary, part.notes)
             + variables_block(part.variables, fn)
             + f"design_title = {scad_string(title)};\n\n"
@@ -186,7 +185,7 @@ def assembly_file(parts: Sequence[csg.Part], placements: dict, design_name: str,
                "explode = 0; // [0:1:80]\n")
     data = "".join(part_data(p) for p in parts)
     modules = "".join(part_module(p) + "\n" for p in parts)
-    uses_shaft = any(not isinstance(p.body, csg.Mesh) and _uses_shaft(p.body.shape) for p in parts)
+    uses_shaft = any(_uses_shaft(p) for p in parts)
     order = {"motor_mount": 0, "circular_spline": 1, "wave_generator": 2, "flex_spline": 3, "housing": 4,
              "output_flange": 5, "end_cover": 6}
     lines = []

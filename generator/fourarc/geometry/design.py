@@ -126,7 +126,12 @@ class Design:
 
     # -- report ---------------------------------------------------------------
     def results(self) -> dict[str, Any]:
-        """Every derived number, keyed as in the README's results table."""
+        """Every derived number, keyed as in the README's results table (a fresh copy)."""
+        return dict(self._results)
+
+    @cached_property
+    def _results(self) -> dict[str, Any]:
+        # computed once: the report, its warnings and the file headers all read it
         p = self.inputs
         cam, zc, zf = self.cam, p["zc"], p["zf"]
         Zt, Z1 = self.Zt_Z1

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .cam import SQRT2, FourArcCam, equivalent_teeth, four_arc_cam
+from .cam import SQRT2, FourArcCam
 
 #: Allowable bending strain for repeated flexing of printed parts, about a
 #: quarter of each material's yield strain (PLA ~2 %, PETG ~4 %, nylon ~6 %, TPU > 20 %).
@@ -60,13 +60,6 @@ def h_consistent(cam: FourArcCam, zc: int, zt: float) -> float:
     Negative (impossible) for lambda < 1; zero at lambda = 1.
     """
     return kinematic_pitch(cam, zc, zt).r_t - cam.R0
-
-
-def _condition(df: float, zc: int, zf: int, lam: float, h: float) -> float:
-    """(R0 + h) - r_t: zero when eq (24) holds."""
-    cam = four_arc_cam(df, zc, zf, lam)
-    zt, _ = equivalent_teeth(zf, cam)
-    return cam.R0 + h - kinematic_pitch(cam, zc, zt).r_t
 
 
 def lambda_consistent(df: float, zc: int, zf: int, h: float) -> float:

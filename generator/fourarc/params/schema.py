@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
+from .bearings import BEARINGS_618
+
 
 class ParamError(ValueError):
     """An invalid input; ``param`` names the parameter (or ``config``)."""
@@ -114,8 +116,7 @@ PARAMS: tuple[Param, ...] = (
           unit="mm", min=1.0, max=12.0, step=0.1),
     Param("bearing", "choice", "printed",
           "wave-generator bearing: a printed sliding cam, or a 618xx ball bearing deformed onto the cam",
-          "Parts", choices=("printed", "61804", "61805", "61806", "61807", "61808", "61809", "61810",
-                            "61811", "61812", "61813", "61814", "61815", "61816", "61818", "61820")),
+          "Parts", choices=("printed", *BEARINGS_618)),
     Param("shaft", "choice", "d_flat", "motor shaft bore of the wave generator", "Parts",
           choices=("d_flat", "round", "keyed")),
     Param("shaft_diameter", "float", 5.0, "motor shaft diameter (NEMA 17: 5 mm)", "Parts",
@@ -140,8 +141,7 @@ PARAMS: tuple[Param, ...] = (
           unit="mm", min=2.0, max=3.2, step=0.05),
     Param("output_bearing", "choice", "auto",
           "output bearing (auto: largest 618xx that fits; bb6: printed split race of 6 mm BBs)", "Output",
-          choices=("auto", "bb6", "61804", "61805", "61806", "61807", "61808", "61809", "61810", "61811",
-                   "61812", "61813", "61814", "61815", "61816", "61818", "61820")),
+          choices=("auto", "bb6", *BEARINGS_618)),
     Param("ball_diameter", "float", 5.95, "balls of the printed race (bb6: 6 mm airsoft BBs)", "Output",
           unit="mm", min=3.0, max=12.0, step=0.05),
     Param("race_clearance", "float", 0.1, "radial play of the balls in the printed race grooves", "Output",

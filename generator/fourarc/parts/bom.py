@@ -9,8 +9,8 @@ from dataclasses import dataclass
 from ..geometry.design import Design
 from ..params.schema import ParamError
 from . import drive, measure
-from .bearings import BEARINGS_618
-from .output import MIN_ENGAGEMENT, THREAD_DEPTH, cover_thread_depth, output_stack
+from ..params.bearings import BEARINGS_618
+from .output import MIN_ENGAGEMENT, THREAD_DEPTH, cover_thread_depth
 
 #: g/cm^3 of solid printed material.
 DENSITY = {"petg": 1.27, "pla": 1.24, "nylon": 1.14, "tpu": 1.21}
@@ -71,11 +71,11 @@ def screw_length(role: str, clamp: float, thread: float) -> float:
     return float(max(fitting))
 
 
-def screws(design: Design) -> tuple[Screw, ...]:
-    """Every screw of the actuator, from the stack-up of the parts."""
+def screws(design: Design, lay: drive.Layout | None = None) -> tuple[Screw, ...]:
+    """Every screw of the actuator, from the stack-up of the parts (``lay``: the design's layout)."""
     p = design.inputs
-    lay = drive.layout(design)
-    out = output_stack(design, lay)
+    lay = lay or drive.layout(design)
+    out = lay.output
     cs_height = p["head_clearance"] + p["band_width"]
 
     def screw(role, clamp, thread, count, into, through, param):
@@ -97,7 +97,7 @@ def bill_of_materials(design: Design) -> Bom:
     """Printed parts with solid mass from the predicted (= rendered) volume, and the bought parts."""
     p = design.inputs
     lay, parts = drive.build_parts(design)
-    out = output_stack(design, lay)
+    out = lay.output
     printed = []
     for part in parts:
         material = p["material"] if part.name == "flex_spline" else "petg"
@@ -121,4 +121,4 @@ def bill_of_materials(design: Design) -> Bom:
                          f"shaft at least {shaft_reach:.0f} mm long from the mounting face"))
     if p["bearing"] == "printed":
         bought.append(Bought("grease (PTFE or silicone)", 1, "between cam and flex spline"))
-    return Bom(tuple(printed), screws(design), tuple(bought))
+    return Bom(tuple(printed), screws(design, lay), tuple(bought))

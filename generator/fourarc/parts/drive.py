@@ -15,6 +15,7 @@ circular spline's bore is grown by the whole ``clearance`` (round offset).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -25,7 +26,7 @@ from ..geometry import outlines
 from ..geometry.design import Design
 from ..params.schema import ParamError
 from . import csg
-from .bearings import BEARINGS_618
+from ..params.bearings import BEARINGS_618
 from .mesh import stack_mesh
 from .output import OutputStack, end_cover, housing, output_flange, output_stack
 
@@ -50,6 +51,7 @@ class Layout:
     housing_bolt_circle: float
     band_z: float         # assembly height of the band's lower face
     bearing_width: float
+    output: OutputStack | None = None  # the output side's stack-up (set by :func:`layout`)
 
 
 def layout(design: Design) -> Layout:
@@ -91,9 +93,10 @@ def layout(design: Design) -> Layout:
     if p["head_clearance"] < MOTOR_SCREW_HEAD + 0.5:
         raise ParamError("head_clearance", f"{p['head_clearance']:g} mm leaves no room under the cam for the "
                          f"motor screws' {MOTOR_SCREW_HEAD:g} mm heads (needs {MOTOR_SCREW_HEAD + 0.5:g} mm)")
-    return Layout(cup_length=cup, wall_in=wall_in, wall_out=wall_out, bolt_circle=bolt_circle,
-                  cam_offset=cam_offset, housing_d=housing_d, housing_bolt_circle=housing_bolt_circle,
-                  band_z=p["mount_thickness"] + p["head_clearance"], bearing_width=bearing_width)
+    lay = Layout(cup_length=cup, wall_in=wall_in, wall_out=wall_out, bolt_circle=bolt_circle,
+                 cam_offset=cam_offset, housing_d=housing_d, housing_bolt_circle=housing_bolt_circle,
+                 band_z=p["mount_thickness"] + p["head_clearance"], bearing_width=bearing_width)
+    return dataclasses.replace(lay, output=output_stack(design, lay))
 
 
 def _cam_offset(design: Design) -> tuple[float, float]:
@@ -230,15 +233,14 @@ def motor_mount(design: Design, lay: Layout) -> csg.Part:
 def build_parts(design: Design) -> tuple[Layout, tuple[csg.Part, ...]]:
     """Every printable part of a design, in :data:`PART_NAMES` order."""
     lay = layout(design)
-    out = output_stack(design, lay)
     parts = tuple(make(design, lay) for make in (wave_generator, flex_spline, circular_spline, motor_mount))
-    return lay, parts + tuple(make(design, lay, out) for make in (housing, output_flange, end_cover))
+    return lay, parts + tuple(make(design, lay, lay.output) for make in (housing, output_flange, end_cover))
 
 
 def placements(design: Design, lay: Layout) -> dict[str, tuple[tuple[float, float, float], bool]]:
     """Where each print-oriented part sits in the assembly: (translation, mirrored in z first)."""
     p = design.inputs
-    out: OutputStack = output_stack(design, lay)
+    out = lay.output
     return {
         "motor_mount": ((0.0, 0.0, 0.0), False),
         "circular_spline": ((0.0, 0.0, p["mount_thickness"]), False),

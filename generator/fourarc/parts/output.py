@@ -20,7 +20,7 @@ from shapely.geometry import Polygon as ShapelyPolygon
 from ..geometry.design import Design
 from ..params.schema import ParamError
 from . import csg
-from .bearings import BEARINGS_618, Bearing
+from ..params.bearings import BEARINGS_618, Bearing
 from .mesh import stack_mesh
 
 #: Radial width of the housing lip under the bearing's outer ring, and the

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from ..geometry.design import Design
+from ..params.schema import ParamError
 from .engine import CONTACT_MM, INTERFERENCE_MM, Simulation, mesh_period, simulate
 
 __all__ = ["CONTACT_MM", "INTERFERENCE_MM", "MeshCheck", "Simulation", "check_mesh", "interference_warnings",
@@ -79,6 +80,11 @@ class MeshCheck:
     @property
     def interferes(self) -> bool:
         return self.max_penetration_mm > INTERFERENCE_MM
+
+    def require_no_interference(self) -> None:
+        """The ``--strict`` rule: an interfering design is an input error naming ``tooth``."""
+        if self.interferes:
+            raise ParamError("tooth", f"interference (--strict): {self.warnings[0].removeprefix('tooth: ')}")
 
 
 def check_mesh(design: Design, steps: int = CHECK_STEPS) -> MeshCheck:

@@ -1,4 +1,7 @@
-"""Thin-section deep-groove ball bearings of the 618xx series (ISO 15), in mm."""
+"""Thin-section deep-groove ball bearings of the 618xx series (ISO 15), in mm.
+
+A catalogue the schema offers as choices (``bearing``, ``output_bearing``) and the parts size from.
+"""
 
 from __future__ import annotations
 
