@@ -35,7 +35,8 @@ def test_every_example_assembles_without_collisions(path, tmp_path):
     assert all(touching for _, _, touching in report.contacts)
     assert len(report.screws) == sum(s.count for s in bom.screws(design))
     assert min(r["engagement_mm"] for r in report.screws) >= MIN_ENGAGEMENT - 0.1
-    assert report.cam_slack_mm == pytest.approx(2 * math.pi * design.inputs["clearance"], abs=1e-6)
+    # the perimeter-matched cam (cam_fit = 0) leaves the flex bore no slack: delta as designed
+    assert report.cam_slack_mm == pytest.approx(2 * math.pi * design.inputs["cam_fit"], abs=1e-6)
 
 
 def test_a_collision_is_found_and_measured(tmp_path):

@@ -20,7 +20,7 @@ import manifold3d as m3d
 import numpy as np
 from numpy.typing import NDArray
 
-from .geometry.design import Design
+from .geometry.design import ASSEMBLED_TOLERANCE, Design
 from .parts import bom, drive
 
 COLLISION_MM3 = 1e-3
@@ -182,10 +182,10 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
             if engaged < bom.MIN_ENGAGEMENT - 0.1:
                 problems.append(f"{s.role} screw at ({x:.1f}, {y:.1f}) bites only {engaged:.2f} mm of thread")
 
-    flex_bore = math.pi * 2.0 * lay.wall_in
-    cam = design.cam.offset(lay.cam_offset).perimeter
-    slack = flex_bore - cam if p["bearing"] == "printed" else 0.0
-    if slack < 0:
-        problems.append(f"the cam is {-slack:.3f} mm longer than the flex spline's bore")
+    line = design.assembled
+    slack = 2.0 * math.pi * line.slack  # perimeter the flex bore has to spare on the wave generator
+    if abs(line.long_axis_error) > ASSEMBLED_TOLERANCE:
+        problems.append(f"the assembled flex spline's long axis is {line.long_axis_error:+.3f} mm off the design "
+                        f"(wave-generator fits: {', '.join(f'{f.name} {f.gap:+.3f} mm' for f in line.fits)})")
     return FitReport(tuple(collisions), tuple(screw_rows), tuple(contacts), slack, tuple(problems))
 
