@@ -5,6 +5,7 @@ import math
 import pytest
 
 from conftest import EXAMPLES
+from fourarc.geometry import fits
 from fourarc.geometry.design import Design
 from fourarc.params.config import resolve
 from fourarc.params.schema import ParamError, validate
@@ -34,13 +35,15 @@ def test_bearing_needs_matching_df_and_then_its_ring_fits_the_cam():
     assert lay.bearing_width == b.width
 
 
-def test_printed_cam_sits_inside_the_flex_bore_by_the_clearance():
-    d = Design(validate({}))
+@pytest.mark.parametrize("cam_fit", [0.0, 0.05])
+def test_printed_cam_is_the_flex_bore_less_the_cam_fit(cam_fit):
+    d = Design(validate({"cam_fit": cam_fit}))
     lay, parts = drive.build_parts(d)
     wg = parts[0]
     cam_surface = d.cam.offset(lay.cam_offset)
-    assert cam_surface.long_radius == pytest.approx(d.cam.long_radius - 0.5 - 0.15)
-    assert cam_surface.perimeter == pytest.approx(math.pi * (d.inputs["df"] - 1.0 - 0.3))
+    assert cam_surface.long_radius == pytest.approx(d.cam.long_radius - 0.5 - cam_fit)
+    # perimeter-matched to the flex bore (pi (df - wall)) at cam_fit = 0
+    assert cam_surface.perimeter == pytest.approx(math.pi * (d.inputs["df"] - 1.0 - 2 * cam_fit))
     pred = measure.predict(wg, 96)
     assert pred.bbox_max[0] == pytest.approx(cam_surface.long_radius, abs=1e-3)
 
@@ -86,7 +89,7 @@ def test_flex_mesh_volume_is_the_sum_of_its_layers():
     teeth = shapely.Polygon(flex_outline(d)).area
     fn = d.inputs["fn"]
     circ = lambda dia, n=fn: shapely.Polygon(csg.circle_points(dia, n)).area  # noqa: E731
-    bore, wall = circ(2 * lay.wall_in), circ(2 * lay.wall_out)
+    bore, wall = circ(2 * fits.perimeter_true_radius(lay.wall_in, fn)), circ(2 * lay.wall_out)
     holes = circ(10.0, fn // 2) + 6 * circ(3.4, 24)
     t, L, bw = 3.0, lay.cup_length, 10.0
     expected = t * (wall - holes) + (L - bw - t) * (wall - bore) + bw * (teeth - bore)

@@ -31,6 +31,8 @@ REPORT_ROWS: tuple[tuple[str, str, str, str], ...] = (
     ("lambda_consistent", "lambda that makes eq (24) hold for h", "", "eq 24"),
     ("flex_root_offset", "flex tooth root above the neutral line", "mm", ""),
     ("root_margin", "root above the wall's outer face", "mm", ""),
+    ("assembled_long_axis_error", "assembled long-axis radius minus R + delta/2", "mm", ""),
+    ("assembled_max_deviation_AB", "assembled line's largest offset from the four-arc on AB", "mm", ""),
     ("strain_max", "flex bending strain (max of arcs)", "", ""),
     ("strain_limit", "material strain limit", "", ""),
 )
@@ -47,6 +49,7 @@ def design_object(design: Design) -> dict[str, Any]:
     return {
         "inputs": design.inputs.as_dict(),
         "results": {k: _clean(v) for k, v in design.results().items()},
+        "as_assembled": {k: _clean(v) for k, v in design.assembled.as_dict().items()},
         "warnings": design.warnings(),
     }
 

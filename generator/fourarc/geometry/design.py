@@ -14,9 +14,14 @@ from typing import Any
 
 from ..params.schema import Inputs, ParamError
 from . import cam as cam_mod
+from . import fits as fits_mod
 from . import kinematics as kin
 from . import teeth as teeth_mod
 from .cam import FourArcCam
+
+
+#: How far the assembled flex spline's long-axis radius may stray from R + delta/2, mm.
+ASSEMBLED_TOLERANCE = 0.02
 
 
 @dataclass(frozen=True)
@@ -53,6 +58,14 @@ class Design:
         """Circular-spline pitch radius with module mt and Zc teeth (section 3.1, third step)."""
         return 0.5 * self.mt * self.inputs["zc"]
 
+    # -- the wave generator as assembled ------------------------------------------
+    @cached_property
+    def assembled(self) -> fits_mod.AssembledLine:
+        """The flex spline's neutral line on its wave generator, from the fits (:mod:`fourarc.geometry.fits`)."""
+        p = self.inputs
+        fits = fits_mod.wave_generator_fits(self.cam, p["df"], p["wall"], p["bearing"], p["cam_fit"])
+        return fits_mod.assembled_line(self.cam, fits)
+
     # -- teeth ----------------------------------------------------------------
     @property
     def flex_form(self) -> str:
@@ -67,7 +80,7 @@ class Design:
             addendum=p.get_or(f"addendum_{side}", "addendum"),
             dedendum=p.get_or(f"dedendum_{side}", "dedendum"),
             shift=p[f"shift_{side}"], pressure_angle_deg=p["pressure_angle"],
-            rolling_radius=p["rolling_radius"])
+            rolling_radius=p["rolling_radius"], tip_radius=p["tip_radius"], root_fillet=p["root_fillet"])
 
     @cached_property
     def flex_spec(self) -> teeth_mod.SplineTeeth:
@@ -172,6 +185,14 @@ class Design:
             "strain_max": strain.max,
             "strain_limit": strain.limit,
         }
+        line = self.assembled
+        out.update({
+            "assembled_long_axis_radius": line.long_axis_radius,
+            "assembled_long_axis_error": line.long_axis_error,
+            "assembled_delta": line.delta,
+            "assembled_max_deviation_AB": line.max_deviation_AB,
+            "assembled_hoop_strain": line.ring.hoop_strain,
+        })
         out.update(self._tooth_results())
         return out
 
@@ -228,6 +249,14 @@ class Design:
             out.append(f"wall: bending strain {100 * r['strain_max']:.2f} % of the {self.rim_thickness:.2f} mm rim "
                        "under the teeth exceeds the "
                        f"{p['material']} limit {100 * r['strain_limit']:.2f} %")
+        line = self.assembled
+        if abs(line.long_axis_error) > ASSEMBLED_TOLERANCE:
+            fit = "cam_fit" if p["bearing"] == "printed" else "df"
+            out.append(f"{fit}: the assembled flex spline reaches {line.long_axis_error:+.3f} mm from the design "
+                       f"long-axis radius (delta {line.delta:.3f} instead of {self.delta:.3f} mm)")
+        if line.ring.hoop_strain > 0.25 * r["strain_limit"]:
+            out.append(f"cam_fit: the cam stretches the flex bore by {100 * line.ring.hoop_strain:.2f} % "
+                       "(a quarter of the bending-strain limit or more)")
         if r.get("undercut"):
             out.append(f"addendum: the flex teeth (Zt = {self.Zt:.2f}) are undercut "
                        f"(fewer than {r['undercut_min_teeth']:.1f})")

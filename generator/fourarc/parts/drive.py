@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from shapely.geometry import Polygon as ShapelyPolygon
 
 from ..geometry import cam as cam_mod
-from ..geometry import outlines
+from ..geometry import fits, outlines
 from ..geometry.design import Design
 from ..params.schema import ParamError
 from . import csg
@@ -108,8 +108,8 @@ def _cam_offset(design: Design) -> tuple[float, float]:
     """
     p = design.inputs
     wall = p["wall"]
-    if p["bearing"] == "printed":
-        return -(0.5 * wall + p["clearance"]), 0.0
+    if p["bearing"] == "printed":  # perimeter-matched at cam_fit = 0 (geometry/fits.py)
+        return -(0.5 * wall + p["cam_fit"]), 0.0
     b = BEARINGS_618[p["bearing"]]
     t = -(0.5 * wall + 0.5 * (b.od - b.bore))
     perimeter = design.cam.offset(t).perimeter
@@ -144,14 +144,16 @@ def _var(design: Design, name: str, doc: str, tab: str, lo: float, step: float, 
 def wave_generator(design: Design, lay: Layout) -> csg.Part:
     """The four-arc cam, bored for the motor shaft, with a radial set-screw hole.
 
-    Printed option: the flex spline slides on the cam (radial ``clearance``). Bearing
-    option: the 618xx bearing's inner ring is deformed onto the cam.
+    Printed option: the flex spline slides on the cam, whose surface is the four-arc
+    offset by -(wall/2 + cam_fit): at cam_fit = 0 its perimeter is the flex bore's, so
+    the assembled neutral line is the design four-arc (:mod:`fourarc.geometry.fits`).
+    Bearing option: the 618xx bearing's inner ring is deformed onto the cam.
     """
     p = design.inputs
-    nominal = cam_mod.cam_outline(design.cam, lay.cam_offset + p["clearance"] * (p["bearing"] == "printed"),
-                                  CAM_SEGMENTS)
-    fit = csg.Var("cam_clearance", p["clearance"] if p["bearing"] == "printed" else 0.0,
-                  "radial clearance of the flex spline on the cam", "Fit", 0.0, 0.01, 0.5)
+    printed = p["bearing"] == "printed"
+    nominal = cam_mod.cam_outline(design.cam, lay.cam_offset + p["cam_fit"] * printed, CAM_SEGMENTS)
+    fit = csg.Var("cam_fit", p["cam_fit"] if printed else 0.0,
+                  "radial clearance of the flex bore on the cam (0: perimeter-matched)", "Fit", -0.1, 0.01, 0.5)
     shaft = csg.Shaft(p["shaft"], _var(design, "shaft_diameter", "motor shaft diameter", "Shaft", 2, 0.05, 30),
                       _var(design, "shaft_fit", "radial clearance of the shaft bore", "Fit", 0, 0.01, 0.5),
                       _var(design, "shaft_flat", "D-flat depth", "Shaft", 0.1, 0.05, 3),
@@ -177,7 +179,7 @@ def flex_spline(design: Design, lay: Layout) -> csg.Part:
     p = design.inputs
     fn = p["fn"]
     teeth = outlines.flex_outline(design)
-    bore = csg.circle_points(2.0 * lay.wall_in, fn)
+    bore = csg.circle_points(2.0 * fits.perimeter_true_radius(lay.wall_in, fn), fn)  # the cam's perimeter
     wall_ring = csg.circle_points(2.0 * lay.wall_out, fn)
     holes = [csg.circle_points(p["centre_hole"], max(24, fn // 2))] if p["centre_hole"] > 0 else []
     for k in range(p["output_bolts"]):
@@ -202,15 +204,18 @@ def circular_spline(design: Design, lay: Layout) -> csg.Part:
     p = design.inputs
     bore = csg.Points("bore", outlines.circular_outline(design), "nominal toothed bore (mm)")
     clearance = _var(design, "clearance", "tooth clearance: the bore grows by this much", "Fit", 0, 0.01, 1)
+    tip = _var(design, "tip_radius", "radius of the teeth's tip corners", "Fit", 0, 0.01, 1)
     hole = _var(design, "housing_bolt_hole", "housing bolt hole (M3 clearance)", "Holes", 1, 0.1, 12)
     count = _var(design, "housing_bolts", "housing bolts", "Holes", 3, 1, 24)
+    # a closing of the opened bore rounds only its concave corners: the ring's tooth tips
+    printed = csg.Offset(tip, csg.Offset(tip, csg.Offset(clearance, csg.Polygon(bore))), sign=-1.0)
     shape = csg.Difference(csg.Circle(lay.housing_d), (
-        csg.Offset(clearance, csg.Polygon(bore)),
+        printed,
         csg.RingOf(count, lay.housing_bolt_circle, csg.Circle(hole), start_deg=30.0),
     ))
     height = p["head_clearance"] + p["band_width"]
     return csg.Part("circular_spline", "circular spline (internal teeth, housing flange)",
-                    csg.Extrude(height, shape), (), (clearance, hole, count), color="steelblue")
+                    csg.Extrude(height, shape), (), (clearance, tip, hole, count), color="steelblue")
 
 
 def motor_mount(design: Design, lay: Layout) -> csg.Part:
