@@ -91,7 +91,8 @@ def _without_tooth_zero(outline: np.ndarray, zf: int) -> np.ndarray:
     wedge = ShapelyPolygon([(0, 0), (far * math.cos(-half), far * math.sin(-half)),
                             (far, 0), (far * math.cos(half), far * math.sin(half))])
     disk = ShapelyPolygon(csg.circle_points(2.0 * root, 2048))
-    cut = shapely.union(band.difference(wedge), wedge.intersection(disk).buffer(0))
+    # take away only the tooth (the wedge outside the root disk): a union of the two pieces leaves a slit
+    cut = band.difference(wedge.difference(disk))
     cut = shapely.simplify(cut, 1e-9)
     assert cut.geom_type == "Polygon" and not cut.interiors
     return np.asarray(cut.exterior.coords)[:-1]

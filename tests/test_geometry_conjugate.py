@@ -88,10 +88,18 @@ def test_bore_is_valid_ccw_and_has_zc_fold_symmetry():
 def test_printed_bore_is_the_nominal_opened_by_the_clearance():
     d = Design(validate({}))
     c = d.inputs["clearance"]
-    nominal, printed = O.circular_outline(d), O.printed_circular_outline(d)
+    nominal = O.circular_outline(d)
+    printed = O.offset_outline(nominal, c, quad_segs=d.inputs["fn"] // 4)  # before the tips are rounded
     # every printed point lies the clearance away from the nominal bore (round offset)
     dist = shapely.distance(shapely.points(printed), shapely.Polygon(nominal).exterior)
     assert np.allclose(dist, c, atol=1e-6)
+    # rounding the tips (a closing of the bore) takes ring material only, and only near the tooth tips
+    rounded = shapely.Polygon(O.printed_circular_outline(d))
+    added = rounded.difference(shapely.Polygon(printed))
+    # (to the buffers' polygon arcs: under 2e-3 mm^2 over the whole bore)
+    assert shapely.Polygon(printed).difference(rounded).area < 2e-3
+    r_tip = float(np.hypot(*printed.T).min())
+    assert added.area > 0 and float(np.hypot(*shapely.get_coordinates(added).T).max()) < r_tip + 0.4
     assert shapely.Polygon(printed).area > shapely.Polygon(nominal).area
     # growing the swept space before folding (2 x c/2 here) gives the same bore
     pre = shapely.Polygon(C.bore_outline(d, 2 * c))
@@ -122,7 +130,8 @@ def test_printed_flex_cell_is_the_nominal_eroded_by_half_the_clearance():
     c = d.inputs["clearance"]
     nominal, printed = C.flex_cell(d), C.flex_cell(d, c)
     dist = shapely.distance(shapely.points(printed.surface[1:-1]), shapely.LineString(nominal.surface))
-    assert np.allclose(dist, 0.5 * c, atol=1e-6)  # the end points sit on the cuts
+    # the end points sit on the cuts; 20 nm for the round joins' chords at the root fillet's concave vertices
+    assert np.allclose(dist, 0.5 * c, atol=2e-5)
     assert shapely.Polygon(nominal.polygon).contains(shapely.Polygon(printed.polygon))
 
 

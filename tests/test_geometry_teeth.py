@@ -123,3 +123,52 @@ def test_drop_repeats():
 
 def test_undercut_limit():
     assert T.undercut_min_teeth(1.0, 0.0, 20.0) == pytest.approx(17.097, abs=1e-3)
+
+
+def _circle_radius(p, q, r):
+    a, b, c = np.linalg.norm(q - r), np.linalg.norm(p - r), np.linalg.norm(p - q)
+    area = abs((q - p)[0] * (r - p)[1] - (q - p)[1] * (r - p)[0]) / 2
+    return a * b * c / (4 * area)
+
+
+def test_trochoid_fillet_starts_on_the_root_and_ends_on_the_involute():
+    r, m, alpha, x, hf, rho = 30.0, 2.0, math.radians(20), 0.1, 1.25, 0.4
+    f_rho, f_ang = T.trochoid_fillet(r, m, alpha, x, hf, rho, samples=400)
+    assert f_rho[0] == pytest.approx(r - (hf - x) * m, abs=1e-12)  # tangent to the root circle
+    assert np.all(np.diff(f_rho) > 0)
+    # the junction is the point the rack's straight flank generates: on the involute of the shifted tooth
+    rb = r * math.cos(alpha)
+    half = m * (math.pi / 2 + 2 * x * math.tan(alpha)) / (2 * r) + T.involute_function(alpha)
+    assert f_ang[-1] == pytest.approx(half - T.involute_function(math.acos(rb / f_rho[-1])), abs=1e-12)
+    # a generated fillet is never sharper than the rack's tip radius
+    xy = np.stack([f_rho * np.cos(f_ang), f_rho * np.sin(f_ang)], -1)
+    radii = [_circle_radius(xy[i - 5], xy[i], xy[i + 5]) for i in range(5, len(xy) - 5, 10)]
+    assert min(radii) >= rho * (1 - 1e-3)
+
+
+def test_an_involute_flex_tooth_has_the_generated_root_and_a_round_tip():
+    s = spec(z=60.0, m=1.5, addendum=0.7, dedendum=0.8, tip_radius=0.25, root_fillet=0.3)
+    form = T.external_tooth(s)
+    f_rho, _ = T.trochoid_fillet(s.pitch_radius, s.module, math.radians(20), 0.0, 0.8, 0.3)
+    assert np.allclose(form.rho[: f_rho.size - 1], f_rho[:-1])
+    assert form.rho[-1] == pytest.approx(form.high_radius) and form.rho[0] == pytest.approx(form.low_radius)
+
+
+def test_round_corner_is_a_tangent_arc_of_the_radius():
+    rho, ang = T.involute_flank(30.0, math.radians(20), math.pi, 27.5, 32.0, 40)
+    r = 0.3
+    new_rho, new_ang = T.round_corner(rho, ang, r, "high", samples=20)
+    xy = np.stack([new_rho * np.cos(new_ang), new_rho * np.sin(new_ang)], -1)
+    arc = xy[-22:]  # the tangent point, 20 interior points, the point on the tip circle
+    centre = arc[-1] * (32.0 - r) / 32.0  # tangent to the tip circle from inside
+    assert np.allclose(np.linalg.norm(arc - centre, axis=1), r, atol=1e-9)
+    old = shapely.LineString(np.stack([rho * np.cos(ang), rho * np.sin(ang)], -1))
+    assert old.distance(shapely.Point(centre)) == pytest.approx(r, abs=1e-9)  # tangent to the flank
+    assert new_rho[-1] == 32.0 and np.all(np.diff(new_rho) > 0)
+
+
+def test_corner_radii_that_cannot_fit_name_their_parameter():
+    with pytest.raises(ParamError, match="tip_radius"):
+        T.external_tooth(spec(z=60.0, m=1.0, addendum=0.6, dedendum=0.75, tip_radius=1.0))
+    with pytest.raises(ParamError, match="root_fillet"):
+        T.external_tooth(spec(z=60.0, m=1.0, addendum=0.6, dedendum=0.75, root_fillet=1.0))

@@ -70,11 +70,17 @@ def printed_circular_outline(design: Design) -> NDArray:
     The one clearance convention, shared with the emitted parts: the flex band is
     printed nominal (:func:`printed_flex_outline`) and the circular spline's bore is
     opened by ``clearance`` with a round offset of $fn/4 segments a quarter turn,
-    exactly as ``offset(r = clearance)`` does in circular_spline.scad. Every tooth
-    form, conjugate included, goes through the same offset.
+    exactly as ``offset(r = clearance)`` does in circular_spline.scad. Its tooth
+    tips are then rounded by ``tip_radius``, a closing (grow by r, shrink by r)
+    that touches only the bore's concave corners, which are the ring's tips:
+    ``offset(r = -tip_radius) offset(r = tip_radius) offset(r = clearance)``. Every tooth
+    form, conjugate included, goes through the same two offsets.
     """
     p = design.inputs
-    return offset_outline(circular_outline(design), p["clearance"], quad_segs=max(1, p["fn"] // 4))
+    quad = max(1, p["fn"] // 4)
+    opened = offset_outline(circular_outline(design), p["clearance"], quad_segs=quad)
+    grown = offset_outline(opened, p["tip_radius"], quad_segs=quad)
+    return offset_outline(grown, -p["tip_radius"], quad_segs=quad)
 
 
 def printed_flex_outline(design: Design) -> NDArray:
