@@ -12,7 +12,9 @@ from fourarc.params.schema import validate
 from fourarc.sim import simulate, summary
 
 TOP = {"steps", "max_penetration_mm", "max_overlap_mm2", "worst", "teeth_in_contact", "backlash_arcmin",
-       "ratio_measured", "per_step"}
+       "per_step", "first_contact"}
+CONTACT = {"teeth_within_5um", "teeth_within_10um", "loaded_overlap_ratio", "loaded_polar_deg", "backlash_arcmin",
+           "transmission_error_arcmin"}
 STEP = {"wg_angle_deg", "max_penetration_mm", "max_overlap_mm2", "min_clearance_mm", "teeth_in_contact",
         "backlash_ccw_arcmin", "backlash_cw_arcmin"}
 
@@ -26,9 +28,17 @@ def test_json_has_the_issue_schema(capsys):
     assert obj["worst"]["segment"] in ("AB", "BC") and 0 <= obj["worst"]["tooth"] < 80
     assert set(obj["teeth_in_contact"]) == {"min", "max"} and set(obj["backlash_arcmin"]) == {"min", "max"}
     assert all(set(s) == STEP for s in obj["per_step"])
-    for key in ("max_penetration_mm", "max_overlap_mm2", "ratio_measured"):
+    for key in ("max_penetration_mm", "max_overlap_mm2"):
         assert isinstance(obj[key], float)
-    assert obj["ratio_measured"] == pytest.approx(40.0, abs=1e-6)
+    fc = obj["first_contact"]
+    assert set(fc) == {"line", "cw", "ccw"} and "four-arc" in fc["line"]
+    for d in ("cw", "ccw"):
+        assert set(fc[d]) == CONTACT
+        assert isinstance(fc[d]["teeth_within_10um"]["min"], int)
+        # the printed pair's first contact is the backlash of that direction, step by step
+        per = [s[f"backlash_{d}_arcmin"] for s in obj["per_step"]]
+        assert fc[d]["backlash_arcmin"] == {"min": pytest.approx(min(per), abs=1e-3),
+                                            "max": pytest.approx(max(per), abs=1e-3)}
     assert obj["max_penetration_mm"] <= 0.002
     assert obj["teeth_in_contact"]["min"] == min(s["teeth_in_contact"] for s in obj["per_step"])
     assert obj["backlash_arcmin"]["max"] == pytest.approx(
@@ -51,7 +61,7 @@ def test_summary_matches_the_simulation():
 def test_text_output_and_the_sinusoid_cam(capsys):
     assert main(["simulate", "--steps", "12", "--cam", "sinusoid"]) == 0
     out = capsys.readouterr().out
-    assert "sinusoid cam" in out and "INTERFERES" in out and "ratio measured" in out
+    assert "sinusoid cam" in out and "INTERFERES" in out and "first contact" in out
 
 
 def test_plots_and_animation_are_valid_images(tmp_path, capsys):

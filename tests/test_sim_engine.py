@@ -16,7 +16,8 @@ from fourarc.sim import INTERFERENCE_MM, check_mesh, simulate
 from fourarc.sim.engine import measure_pairs
 
 STEPS = 48
-COLLIDE = {"tooth": "involute", "addendum_flex": 1.0, "dedendum_circular": 1.2}
+# sharp teeth, as the measured 47 um was found with (rounded tips cut 25 um)
+COLLIDE = {"tooth": "involute", "addendum_flex": 1.0, "dedendum_circular": 1.2, "tip_radius": 0.0, "root_fillet": 0.0}
 
 
 @pytest.fixture(scope="module")
@@ -26,12 +27,13 @@ def default_sim():
 
 @pytest.mark.parametrize("values,cam", [({}, "fourarc"), ({"zc": 84, "zf": 80, "tooth": "involute"}, "fourarc"),
                                         ({}, "sinusoid")], ids=["default", "zc-zf=4", "sinusoid"])
-def test_measured_ratio_is_zf_over_zc_minus_zf(values, cam):
+def test_the_output_turns_back_one_pitch_difference_per_period(values, cam):
+    # (the ratio read back from this prescribed motion is Zf/(Zc - Zf) by construction, so it is
+    # not reported as a measurement; first_contact's transmission error is what the motion shows)
     d = Design(validate(values))
     sim = simulate(d, steps=24, cam=cam, backlash=False)
     zc, zf = d.inputs["zc"], d.inputs["zf"]
-    assert sim.ratio_measured == pytest.approx(zf / (zc - zf), abs=1e-6)
-    # and the output turns against the input, one flex pitch less one circular pitch per mesh period
+    # the output turns against the input, one flex pitch less one circular pitch per mesh period
     assert sim.output_angle[-1] - sim.output_angle[0] == pytest.approx(2 * math.pi / zc - 2 * math.pi / zf, rel=1e-9)
 
 

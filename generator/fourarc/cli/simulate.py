@@ -52,7 +52,7 @@ def _progress(done: int, total: int) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..emit.report import to_json
     from ..geometry.design import Design
-    from ..sim import simulate, summary
+    from ..sim import contact_summary, printed_contact, simulate, summary
 
     steps = _steps(args.steps)
     for flag, path, ext in (("--plot", args.plot, ".png"), ("--animate", args.animate, ".gif")):
@@ -63,8 +63,10 @@ def run(args: argparse.Namespace) -> int:
     design.flex_tooth, design.circular_space  # noqa: B018 - impossible teeth are input errors
     show = sys.stderr.isatty() and steps >= 120
     sim = simulate(design, steps=steps, cam=args.cam, progress=_progress if show else None)
+    contact, line = printed_contact(design, sim)
     obj = summary(sim)
-    written = _pictures(design, sim, args)
+    obj["first_contact"] = contact_summary(contact, line)
+    written = _pictures(design, sim, contact, args)
     if args.json:
         sys.stdout.write(to_json(obj))
     else:
@@ -74,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _pictures(design, sim, args: argparse.Namespace) -> list[Path]:
+def _pictures(design, sim, contact, args: argparse.Namespace) -> list[Path]:
     from ..emit import plots
 
     written: list[Path] = []
@@ -85,7 +87,7 @@ def _pictures(design, sim, args: argparse.Namespace) -> list[Path]:
         if args.plot:
             main = Path(args.plot)
             written.append(plots.figure8(design, sim, main))
-            written.append(plots.angle_plot(sim, main.with_name(main.stem + "_angle.png")))
+            written.append(plots.angle_plot(sim, main.with_name(main.stem + "_angle.png"), contact))
         if args.animate:
             written.append(plots.animation(design, sim, args.animate))
     except OSError as err:
@@ -118,6 +120,16 @@ def _text(name: str, design, obj: dict, cam: str) -> str:
         f"  teeth in contact (5 um)     {obj['teeth_in_contact']['min']:>4} - {obj['teeth_in_contact']['max']}",
         f"  backlash as printed         {obj['backlash_arcmin']['min']:10.2f} - {obj['backlash_arcmin']['max']:.2f} "
         f"arcmin (clearance {c:g} mm; 2c/R alone: {math.degrees(2 * c / design.cam.R) * 60:.2f} arcmin)",
-        f"  ratio measured              {obj['ratio_measured']:14.9f}   (Zf/(Zc-Zf) = {p['zf'] / (p['zc'] - p['zf']):g})",
     ]
+    fc = obj["first_contact"]
+    for d in ("ccw", "cw"):
+        f = fc[d]
+        rows.append(f"  as printed, turned {d:<3} to first contact ({fc['line']}):")
+        rows.append(f"    teeth within 5 / 10 um    {f['teeth_within_5um']['min']:>4} - {f['teeth_within_5um']['max']}"
+                    f" / {f['teeth_within_10um']['min']} - {f['teeth_within_10um']['max']}")
+        ovl, pol = f["loaded_overlap_ratio"], f["loaded_polar_deg"]
+        if ovl["min"] is not None:
+            rows.append(f"    loaded overlap / polar    {ovl['min']:.2f} - {ovl['max']:.2f} of the tooth height, "
+                        f"{pol['min']:.1f} - {pol['max']:.1f} deg from the long axis")
+        rows.append(f"    transmission error        {f['transmission_error_arcmin']:10.3f} arcmin peak to peak")
     return "\n".join(rows) + "\n"

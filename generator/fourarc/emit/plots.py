@@ -24,7 +24,7 @@ from PIL import Image  # noqa: E402
 from ..geometry.design import Design  # noqa: E402
 from ..sim import Simulation, segment_name  # noqa: E402
 from ..sim.bodies import bodies  # noqa: E402
-from ..sim.engine import Snapshot, snapshot  # noqa: E402
+from ..sim.engine import FirstContact, Snapshot, snapshot  # noqa: E402
 
 FLEX = "#9ec5e8"
 RING = "#c8c8c8"
@@ -89,21 +89,33 @@ def figure8(design: Design, sim: Simulation, path: str | Path) -> Path:
     return _save(fig, path)
 
 
-def angle_plot(sim: Simulation, path: str | Path) -> Path:
-    """Penetration depth, teeth in contact and backlash against the wave-generator angle (PNG)."""
+def angle_plot(sim: Simulation, path: str | Path, contact: FirstContact | None = None) -> Path:
+    """Penetration depth, teeth in contact and backlash against the wave-generator angle (PNG).
+
+    With ``contact``, a fourth panel: the printed teeth within 5 and 10 um of
+    the ring once the output is turned to first contact (ccw), nominal count beside.
+    """
     deg = np.degrees(sim.wg_angle)
-    fig, axes = plt.subplots(3, 1, figsize=(8, 7), dpi=120, sharex=True)
+    rows = 4 if contact is not None else 3
+    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.3 * rows + 0.1), dpi=120, sharex=True)
     axes[0].plot(deg, 1000 * sim.depth.max(axis=1), color=OVERLAP)
     axes[0].axhline(2.0, ls=":", color="k", lw=0.8, label="interference limit 2 um")
     axes[0].set_ylabel("max penetration (um)")
     axes[0].legend(loc="upper right", fontsize=8)
     axes[1].step(deg, sim.teeth_in_contact, where="mid", color="#1f4e79")
-    axes[1].set_ylabel("teeth in contact")
+    axes[1].set_ylabel("teeth in contact\n(nominal, 5 um)")
     axes[2].plot(deg, sim.backlash_arcmin, color="#2a7f2a", label="total")
     axes[2].plot(deg, sim.backlash_ccw_arcmin, lw=0.8, ls="--", color="#2a7f2a", label="ccw")
     axes[2].set_ylabel("backlash as printed (arcmin)")
     axes[2].legend(loc="upper right", fontsize=8)
-    axes[2].set_xlabel("wave-generator angle (deg), one mesh period")
+    if contact is not None:
+        cdeg = np.degrees(contact.wg_angle)
+        axes[3].step(cdeg, contact.within("ccw", 0.005), where="mid", color="#7f3f00", label="within 5 um")
+        axes[3].step(cdeg, contact.within("ccw", 0.010), where="mid", ls="--", color="#7f3f00",
+                     label="within 10 um")
+        axes[3].set_ylabel("printed teeth at\nfirst contact (ccw)")
+        axes[3].legend(loc="upper right", fontsize=8)
+    axes[-1].set_xlabel("wave-generator angle (deg), one mesh period")
     axes[0].set_title(f"{sim.cam} cam, {sim.steps} steps", fontsize=9)
     return _save(fig, path)
 

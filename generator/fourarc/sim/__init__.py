@@ -15,10 +15,14 @@ import numpy as np
 
 from ..geometry.design import Design
 from ..params.schema import ParamError
-from .engine import CONTACT_MM, INTERFERENCE_MM, Simulation, mesh_period, simulate
+from .engine import CONTACT_MM, INTERFERENCE_MM, FirstContact, Simulation, first_contact, mesh_period, simulate
 
-__all__ = ["CONTACT_MM", "INTERFERENCE_MM", "MeshCheck", "Simulation", "check_mesh", "interference_warnings",
-           "mesh_period", "segment_name", "simulate", "summary"]
+__all__ = ["CONTACT_MM", "INTERFERENCE_MM", "FirstContact", "MeshCheck", "Simulation", "check_mesh",
+           "contact_summary", "first_contact", "interference_warnings", "mesh_period", "printed_contact",
+           "segment_name", "simulate", "summary"]
+
+#: A printed tooth this close to the ring at first contact counts as loaded, mm (the contact threshold).
+LOADED_MM = CONTACT_MM
 
 #: Steps of the design check: one mesh period at 120 steps moves a tooth by
 #: 1/120 of a flex pitch (30 um on the default design) per step; `fourarc simulate` resolves finer.
@@ -63,9 +67,54 @@ def summary(sim: Simulation) -> dict[str, Any]:
                   "segment": segment_name(sim.segment[step, tooth])},
         "teeth_in_contact": {"min": int(contact.min()), "max": int(contact.max())},
         "backlash_arcmin": {"min": _num(float(np.min(bl)), 4), "max": _num(float(np.max(bl)), 4)},
-        "ratio_measured": _num(sim.ratio_measured, 9),
         "per_step": per_step,
     }
+
+
+def _span(values: np.ndarray, digits: int = 4) -> dict[str, Any]:
+    if not values.size:
+        return {"min": None, "max": None}
+    if values.dtype.kind in "iu":
+        return {"min": int(values.min()), "max": int(values.max())}
+    return {"min": _num(float(values.min()), digits), "max": _num(float(values.max()), digits)}
+
+
+def contact_summary(fc: FirstContact, line: str) -> dict[str, Any]:
+    """The ``first_contact`` object of ``fourarc simulate --json``: per direction, over the period.
+
+    ``loaded`` teeth are those within :data:`LOADED_MM` of the ring once the
+    output has turned to first contact; ``loaded_overlap_ratio`` is their radial
+    overlap with the ring's teeth over the flex tooth height; the transmission
+    error is the peak-to-peak of the contact angle over the period.
+    """
+    out: dict[str, Any] = {"line": line}
+    for d in ("cw", "ccw"):
+        loaded = fc.gap[d] <= LOADED_MM
+        out[d] = {
+            "teeth_within_5um": _span(fc.within(d, 0.005)),
+            "teeth_within_10um": _span(fc.within(d, 0.010)),
+            "loaded_overlap_ratio": _span(fc.overlap_ratio[d][loaded]),
+            "loaded_polar_deg": _span(fc.polar_deg[d][loaded], 2),
+            "backlash_arcmin": _span(fc.backlash_arcmin[d]),
+            "transmission_error_arcmin": _num(float(np.ptp(fc.backlash_arcmin[d])), 4),
+        }
+    return out
+
+
+def printed_contact(design: Design, sim: Simulation) -> tuple[FirstContact, str]:
+    """First contact on the as-assembled line, and which line that is.
+
+    When the wave generator leaves the flex ring on the design four-arc (no
+    slack) and ``sim`` ran on the four-arc, its backlash angles are reused.
+    """
+    line = design.assembled
+    on_design = not line.ring.solved and line.slack == 0.0
+    name = "design four-arc (the fits leave no slack)" if on_design else "assembled ring model"
+    reuse = None
+    if on_design and sim.cam == "fourarc":
+        reuse = (np.radians(sim.backlash_ccw_arcmin / 60.0), np.radians(sim.backlash_cw_arcmin / 60.0))
+    phi0 = float(sim.wg_angle[0])
+    return first_contact(design, steps=sim.steps, start=phi0, backlash=reuse), name
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,7 @@ from ..geometry import sinusoid as sin_mod
 from ..geometry.conjugate import Body, open_run
 from ..geometry.design import Design
 
-CAMS = ("fourarc", "sinusoid")
+CAMS = ("fourarc", "sinusoid", "assembled")
 
 
 class NeutralLine(Protocol):
@@ -92,10 +92,53 @@ class SinusoidLine:
         return sin_mod.sinusoid_frame(self.cam, s, offset)
 
 
+@dataclass(frozen=True)
+class SampledLine:
+    """A closed neutral line known at equal arc length (the ring model's chords), as a periodic cubic spline."""
+
+    xy: NDArray       # (n, 2) nodes at s = k L / n, counter-clockwise from the long axis
+    perimeter: float
+    R: float
+
+    @property
+    def min_curvature_radius(self) -> float:
+        s = np.linspace(0.0, self.perimeter, 4 * len(self.xy), endpoint=False)
+        d1, d2 = self._spline(s, 1), self._spline(s, 2)
+        kappa = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.hypot(d1[:, 0], d1[:, 1]) ** 3
+        return float(1.0 / kappa.max())
+
+    def _spline(self, s: NDArray, nu: int = 0) -> NDArray:
+        from scipy.interpolate import CubicSpline
+
+        nodes = np.linspace(0.0, self.perimeter, len(self.xy) + 1)
+        spline = CubicSpline(nodes, np.concatenate([self.xy, self.xy[:1]]), bc_type="periodic")
+        return spline(np.mod(s, self.perimeter), nu)
+
+    def frame(self, s: ArrayLike, offset: float = 0.0) -> tuple[NDArray, NDArray, NDArray]:
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        d = self._spline(s, 1)
+        normal = np.stack([d[:, 1], -d[:, 0]], axis=-1) / np.hypot(d[:, 0], d[:, 1])[:, None]
+        points = self._spline(s) + offset * normal
+        u = np.mod(s + 0.125 * self.perimeter, self.perimeter)
+        return points, normal, np.floor(u / (0.25 * self.perimeter)).astype(int)  # AB = even quarter
+
+
 def neutral_line(design: Design, cam: str = "fourarc") -> NeutralLine:
-    """The design's neutral line: ``"fourarc"`` (the paper's) or ``"sinusoid"`` (eq 1, same delta)."""
+    """The design's neutral line.
+
+    ``"fourarc"``: the paper's; ``"sinusoid"``: eq (1) with the same delta;
+    ``"assembled"``: the line the printed flex spline takes on its wave
+    generator (:attr:`fourarc.geometry.design.Design.assembled`) -- the design
+    four-arc itself when the fits leave no slack.
+    """
     if cam == "sinusoid":
         return SinusoidLine(sin_mod.sinusoid_cam(design.inputs["df"], design.delta))
+    if cam == "assembled":
+        line = design.assembled
+        if not line.ring.solved:  # no slack: the ring lies on the support, itself a four-arc
+            return FourArcLine(design.cam.offset(-line.slack))
+        xy = line.ring.closed()
+        return SampledLine(xy=xy, perimeter=design.cam.perimeter, R=design.cam.R)
     if cam != "fourarc":
         raise ValueError(f"cam must be one of {CAMS}, got {cam!r}")
     return FourArcLine(design.cam)

@@ -28,9 +28,12 @@ all pairs of a chunk of steps at once (no Python loop over pairs):
   generator and circular spline held (its teeth slide along the neutral line
   by R beta), found per tooth by conservative advancement (steps of gap over
   the fastest point's speed never overshoot) and minimised over teeth.
-- ``ratio_measured``: the flex spline's rotation in the circular spline's
+- ``output_angle``: the flex spline's rotation in the circular spline's
   frame, the mean of its teeth's unwrapped polar angles followed step by
-  step, against the wave generator's.
+  step. It is prescribed (psi = -phi Zc/Zf), so its ratio to the wave
+  generator's angle is Zf/(Zc - Zf) by construction and is not reported as a
+  measurement; :func:`first_contact` measures what the motion can show, the
+  output's transmission error at contact.
 """
 
 from __future__ import annotations
@@ -45,6 +48,7 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
+from ..geometry import outlines
 from ..geometry.design import Design
 from .bodies import Bodies, bodies
 
@@ -114,11 +118,6 @@ class Simulation:
     @property
     def interferes(self) -> bool:
         return self.max_penetration > INTERFERENCE_MM
-
-    @property
-    def ratio_measured(self) -> float:
-        """Wave-generator angle over output angle (output turns against the input)."""
-        return float((self.end_angle - self.wg_angle[0]) / -(self.output_angle[-1] - self.output_angle[0]))
 
     @property
     def worst(self) -> tuple[int, int]:
@@ -407,6 +406,75 @@ def _scatter(n: int, index: NDArray, values: NDArray) -> NDArray:
     out = np.zeros(n)
     out[index] = values
     return out
+
+
+@dataclass(frozen=True)
+class FirstContact:
+    """The printed pair with the output turned each way to first contact, at every step.
+
+    Computed on the as-assembled neutral line with the printed bodies (the
+    bore opened by the clearance and its tips rounded, the flex teeth rounded).
+    Per direction ``"ccw"``/``"cw"``, arrays (steps, Zf): ``gap`` of each flex
+    tooth to the ring at that pose (mm; inf: out of reach), ``overlap_ratio``
+    the radial overlap of the flex tooth's and the ring tooth's height ranges
+    over the flex tooth's height, ``polar_deg`` the tooth's polar angle from
+    the nearest long axis (0-90 deg); ``backlash_arcmin`` (steps,).
+    """
+
+    wg_angle: NDArray
+    gap: dict[str, NDArray]
+    overlap_ratio: dict[str, NDArray]
+    polar_deg: dict[str, NDArray]
+    backlash_arcmin: dict[str, NDArray]
+
+    def within(self, direction: str, mm: float) -> NDArray:
+        """(steps,) teeth within ``mm`` of the ring at first contact."""
+        return (self.gap[direction] <= mm).sum(axis=1)
+
+
+def first_contact(design: Design, steps: int = 360, cam: str = "assembled", start: float = 0.0,
+                  loaded_mm: float = 2.0 * CONTACT_MM, backlash: tuple[NDArray, NDArray] | None = None
+                  ) -> FirstContact:
+    """Turn the printed output each way until a tooth touches, and measure the teeth there, per step.
+
+    The angle is :func:`simulate`'s backlash search (conservative advancement);
+    at that pose every flex tooth's gap to its two flanking ring teeth is
+    measured. ``loaded_mm`` only sets how far pairs are gathered (teeth further
+    than this from the ring get gap inf). ``backlash`` passes (ccw, cw) angles
+    (rad) already found on the same line and bodies, e.g. by :func:`simulate`.
+    """
+    b = bodies(design, cam)
+    p = design.inputs
+    phi = start + mesh_period(design) * np.arange(steps) / steps
+    s = np.arange(b.zf) * (b.line.perimeter / b.zf) + b.line.R * (-phi[:, None] * p["zc"] / p["zf"])
+    limit = BACKLASH_LIMIT_PITCH * 2.0 * math.pi / b.zf
+    ccw, cw = backlash if backlash is not None else _backlash(b, phi, s, limit)
+    tooth_local = outlines.flex_tooth_local(design)
+    bore = outlines.printed_circular_outline(design)
+    r_bore = np.hypot(bore[:, 0], bore[:, 1])
+    ring_tip, ring_root = float(r_bore.min()), float(r_bore.max())
+    out: dict[str, dict[str, NDArray]] = {"gap": {}, "overlap_ratio": {}, "polar_deg": {}, "backlash_arcmin": {}}
+    for name, sign, beta in (("ccw", 1.0, ccw), ("cw", -1.0, cw)):
+        moved = s + sign * b.line.R * beta[:, None]
+        cells, ref, _, (teeth,) = _place(b, b.cell_printed.polygon, moved, phi, tooth_local)
+        centre = b.cell_printed.polygon.mean(axis=0)
+        radius = float(np.max(np.linalg.norm(b.cell_printed.polygon - centre, axis=1)))
+        step, tooth, j = _pairs(b, ref, cells, phi, radius, loaded_mm, neighbours=0)
+        gap = np.full(s.shape, math.inf)
+        if step.size:
+            d = shapely.distance(shapely.polygons(cells[step, tooth]),
+                                 shapely.polygons(_tooth_geoms(b, b.tooth_printed.polygon, j, phi[step])))
+            np.minimum.at(gap, (step, tooth), d)
+        r = np.hypot(teeth[..., 0], teeth[..., 1])
+        tip, root = r.max(axis=-1), r.min(axis=-1)
+        overlap = np.minimum(tip, ring_root) - np.maximum(root, ring_tip)
+        points, _, _ = b.line.frame(moved.ravel())
+        polar = np.degrees(np.arctan2(np.abs(points[:, 1]), np.abs(points[:, 0]))).reshape(s.shape)
+        out["gap"][name] = gap
+        out["overlap_ratio"][name] = np.clip(overlap / (tip - root), 0.0, None)
+        out["polar_deg"][name] = polar
+        out["backlash_arcmin"][name] = np.degrees(beta) * 60.0
+    return FirstContact(wg_angle=phi, **out)
 
 
 def _output_angle(b: Bodies, phi: NDArray, s: NDArray) -> NDArray:
