@@ -51,6 +51,9 @@ _FOURARC_SCHEMA = [
     ["h", "float", 1.5, 0, 20, [], undef],
     ["wall", "float", 1, 0.3, 10, [], undef],
     ["clearance", "float", 0.15, 0, 1, [], undef],
+    ["cam_fit", "float", 0, -0.1, 0.5, [], undef],
+    ["tip_radius", "float", 0.2, 0, 1, [], undef],
+    ["root_fillet", "float", 0.2, 0, 1, [], undef],
     ["material", "choice", "petg", undef, undef, ["petg", "pla", "nylon", "tpu"], undef],
     ["title", "text", "", undef, 80, [], undef],
     ["fn", "int", 96, 24, 720, [], undef],
@@ -593,6 +596,83 @@ function fourarc_cycloid_flank(r_pitch, rolling, thickness, low, high, samples =
          xy = concat(hyp, epi))
     [[for (p = xy) norm(p)], [for (p = xy) atan2(p[1], p[0]) + beta]];
 
+// Function: fourarc_trochoid_fillet()
+// Synopsis: Root fillet [rho, ang] of an external involute gear, as a rack with a rounded tip generates it.
+// Usage:
+//   fl = fourarc_trochoid_fillet(r_pitch, m, pressure_angle, shift, dedendum, radius, [samples]);
+// Description:
+//   The rack rolls without slip on the pitch circle; its tip circle (radius
+//   `radius`, centre (hf - x) m - radius below the pitch line, radius/cos(alpha)
+//   beyond the flank) cuts, at each roll angle phi, the point where the normal
+//   through the pitch point meets it: the envelope, tangent to the root circle
+//   at phi0 = u_c / r and to the involute at phi_end = (u_c - v_c cot alpha) / r.
+//   From the root radius up to that junction; ang in degrees.
+// Arguments:
+//   r_pitch = pitch radius, mm
+//   m = module, mm
+//   pressure_angle = degrees
+//   shift = profile shift coefficient x
+//   dedendum = in modules
+//   radius = the rack's tip radius, mm
+//   samples = segments of the fillet.  Default: 8
+// Example:
+//   fl = fourarc_trochoid_fillet(30, 2, 20, 0, 1.25, 0.4);
+function fourarc_trochoid_fillet(r_pitch, m, pressure_angle, shift, dedendum, radius, samples = 8) =
+    let (a = pressure_angle, s = m * (PI / 2 + 2 * shift * tan(a)), vc = -(dedendum - shift) * m + radius,
+         uc = 0.5 * s - vc * tan(a) + radius / cos(a),
+         phis = _fa_linspace(uc / r_pitch, (uc - vc / tan(a)) / r_pitch, samples + 1),
+         pts = [for (phi = phis)
+                   let (du = uc - r_pitch * phi, nrm = sqrt(du * du + vc * vc),
+                        x = uc + radius * du / nrm - r_pitch * phi, y = r_pitch + vc + radius * vc / nrm,
+                        c = cos(phi * 180 / PI), sn = sin(phi * 180 / PI))
+                   [c * x + sn * y, -sn * x + c * y]])
+    [[for (p = pts) norm(p)], [for (p = pts) atan2(p[0], p[1])]];
+
+// Function: fourarc_round_corner()
+// Synopsis: A flank [rho, ang] with its corner at the high or low circle rounded by a radius.
+// Usage:
+//   fl = fourarc_round_corner(flank, radius, end, [samples]);
+// Description:
+//   A circle of `radius` tangent to the flank polyline and to the bounding
+//   circle replaces the corner: at end = "high" it lies inside the bump (a
+//   convex tip, |centre| = high - r), at end = "low" outside it (a concave
+//   root fillet, |centre| = low + r).  Per flank segment A + t d the centre
+//   A + t d + r n meets that circle where |Q + t d|^2 = K^2, Q = A + r n; the
+//   segment nearest the corner with a root t in [0, 1] holds the tangent
+//   point.  rho still rises from low to high.  radius = 0 returns the flank.
+//   Asserts when the circle does not fit.
+// Arguments:
+//   flank = [rho, ang] (ang in degrees) from fourarc_involute_flank() or fourarc_cycloid_flank()
+//   radius = corner radius, mm
+//   end = "high" (the tip of a tooth) or "low" (its root)
+//   samples = interior points of the arc.  Default: 6
+// Example:
+//   fl = fourarc_round_corner(fourarc_involute_flank(40, 20, PI, 38.75, 41), 0.2, "high");
+function fourarc_round_corner(flank, radius, end, samples = 6) =
+    radius <= 0 ? flank :
+    let (rho = flank[0], ang = flank[1], n = len(rho), high = end == "high",
+         xy = [for (i = [0 : n - 1]) rho[i] * [cos(ang[i]), sin(ang[i])]],
+         bound = high ? rho[n - 1] : rho[0], K = high ? bound - radius : bound + radius,
+         sols = [for (i = [0 : n - 2])
+                    let (a = xy[i], dv = xy[i + 1] - xy[i], nin = [dv[1], -dv[0]] / norm(dv), nn = high ? nin : -nin,
+                         q = a + radius * nn, A2 = dv * dv, B = 2 * (q * dv), C = q * q - K * K, disc = B * B - 4 * A2 * C)
+                    if (disc >= 0)
+                        let (r = sqrt(disc), ok = [for (t = [(-B - r) / (2 * A2), (-B + r) / (2 * A2)])
+                                                       if (t >= -1e-12 && t <= 1 + 1e-12) t])
+                        if (len(ok) > 0) [i, high ? max(ok) : min(ok), nn]])
+    assert(len(sols) > 0, str("a ", radius, " mm corner does not fit the flank"))
+    let (sol = high ? sols[len(sols) - 1] : sols[0], i = sol[0],
+         T = xy[i] + sol[1] * (xy[i + 1] - xy[i]), C = T + radius * sol[2], U = C * (bound / norm(C)),
+         b0 = atan2(T[1] - C[1], T[0] - C[0]),
+         b1 = b0 + _fa_mod(atan2(U[1] - C[1], U[0] - C[0]) - b0 + 180, 360) - 180,
+         arc = [for (k = [0 : samples + 1]) let (b = b0 + (b1 - b0) * k / (samples + 1)) C + radius * [cos(b), sin(b)]],
+         pts = high ? concat([for (j = [0 : i]) xy[j]], arc) : concat(_fa_reverse(arc), [for (j = [i + 1 : 1 : n - 1]) xy[j]]),
+         r_all = [for (p = pts) norm(p)],
+         keep = [for (j = [0 : len(pts) - 1]) if (j == 0 || r_all[j] - r_all[j - 1] > 1e-9) j],
+         m = len(keep))
+    [[for (k = [0 : m - 1]) (high && k == m - 1) || (!high && k == 0) ? bound : r_all[keep[k]]],
+     [for (k = keep) atan2(pts[k][1], pts[k][0])]];
+
 // Function&Module: fourarc_bump()
 // Synopsis: One bump (tooth, or ring tooth space) as a polyline, counter-clockwise, from its flank.
 // Usage: As a module
@@ -774,9 +854,22 @@ function fourarc_flex_tooth(d) =
          ha = _fa_get_or(d, "addendum_flex", "addendum"), hf = _fa_get_or(d, "dedendum_flex", "dedendum"),
          thickness = m * (PI / 2 + 2 * x * tan(fourarc_get(d, "pressure_angle"))),
          low = r - (hf - x) * m, high = r + (ha + x) * m,
-         fl = _fa_flank(d, r, m, thickness, low, high))
-    assert(fl[1][len(fl[1]) - 1] > 0, "addendum_flex: flex teeth come to a point below the tip; lower the addendum")
-    assert(180 / Zt - fl[1][0] > 0, "dedendum_flex: flex tooth flanks cross above the root; lower the dedendum")
+         plain = _fa_flank(d, r, m, thickness, low, high))
+    assert(plain[1][len(plain[1]) - 1] > 0, "addendum_flex: flex teeth come to a point below the tip; lower the addendum")
+    assert(180 / Zt - plain[1][0] > 0, "dedendum_flex: flex tooth flanks cross above the root; lower the dedendum")
+    let (rf = fourarc_get(d, "root_fillet"),
+         // involute: the root as a rack with tip radius root_fillet generates it (circular if it would undercut)
+         tro = _fa_flex_form(d) == "involute" && rf > 0
+             ? fourarc_trochoid_fillet(r, m, fourarc_get(d, "pressure_angle"), x, hf, rf) : undef,
+         jn = is_undef(tro) ? undef : tro[0][len(tro[0]) - 1],
+         generated = !is_undef(jn) && jn > r * cos(fourarc_get(d, "pressure_angle")) && jn < high,
+         raw = generated
+             ? let (inv = _fa_flank(d, r, m, thickness, jn, high), k = len(tro[0]) - 2)
+               [concat([for (i = [0 : k]) tro[0][i]], inv[0]), concat([for (i = [0 : k]) tro[1][i]], inv[1])]
+             : plain,
+         fl = _fa_corners(d, raw, Zt, m, concat([["high", fourarc_get(d, "tip_radius"), "tip_radius"]],
+                                                generated ? [] : [["low", rf, "root_fillet"]])))
+    assert(!generated || fl[1][0] < 180 / Zt, str("root_fillet: ", rf, " mm is too large for the teeth (module ", m, " mm)"))
     [fl[0], fl[1], r, low, high, Zt];
 
 // Function: fourarc_circular_space()
@@ -799,9 +892,11 @@ function fourarc_circular_space(d) =
          ha = _fa_get_or(d, "addendum_circular", "addendum"), hf = _fa_get_or(d, "dedendum_circular", "dedendum"),
          width = m * (PI / 2 + 2 * x * tan(fourarc_get(d, "pressure_angle"))),
          low = r - (ha - x) * m, high = r + (hf + x) * m,
-         fl = _fa_flank(d, r, m, width, low, high))
-    assert(fl[1][len(fl[1]) - 1] > 0, "dedendum_circular: circular-spline spaces close to a point; lower the dedendum")
-    assert(180 / zc - fl[1][0] > 0, "addendum_circular: circular-spline teeth come to a point; lower the addendum")
+         plain = _fa_flank(d, r, m, width, low, high))
+    assert(plain[1][len(plain[1]) - 1] > 0, "dedendum_circular: circular-spline spaces close to a point; lower the dedendum")
+    assert(180 / zc - plain[1][0] > 0, "addendum_circular: circular-spline teeth come to a point; lower the addendum")
+    // the space's high corner is the ring's root; its tips are rounded as printed (fourarc_circular_spline)
+    let (fl = _fa_corners(d, plain, zc, m, [["high", fourarc_get(d, "root_fillet"), "root_fillet"]]))
     [fl[0], fl[1], r, low, high, zc];
 
 // Function&Module: fourarc_flex_outline()
@@ -1060,7 +1155,8 @@ function fourarc_layout(d) =
                g("band_width") + g("diaphragm") + 2, " mm)"))
     let (wall_in = R - 0.5 * wall, wall_out = min(R + 0.5 * wall, R + root_offset - 0.02),
          bearing = _fa_bearing(g("bearing")),
-         t = is_undef(bearing) ? -(0.5 * wall + g("clearance")) : -(0.5 * wall + 0.5 * (bearing[2] - bearing[1])),
+         // a printed cam perimeter-matched to the flex bore at cam_fit = 0 (generator/fourarc/geometry/fits.py)
+         t = is_undef(bearing) ? -(0.5 * wall + g("cam_fit")) : -(0.5 * wall + 0.5 * (bearing[2] - bearing[1])),
          perimeter = PI * (cam[0] + cam[1] + 2 * t),
          centre = g("centre_hole"),
          bolt_circle = is_undef(g("output_bolt_circle")) ? 0.5 * (centre + 2 * wall_in) : g("output_bolt_circle"),
@@ -1122,8 +1218,10 @@ function fourarc_bending_strain(d) =
 //   fourarc_wave_generator(design);
 // Description:
 //   Printed bearing: the flex spline slides on the cam, which sits wall/2 +
-//   clearance inside the neutral line.  618xx bearing: the bearing's inner
-//   ring is deformed onto the cam.  One linear_extrude of the 2-D section.
+//   cam_fit inside the neutral line: at cam_fit = 0 its perimeter is the flex
+//   bore's, so the assembled flex spline keeps the design four-arc and delta.
+//   618xx bearing: the bearing's inner ring is deformed onto the cam.  One
+//   linear_extrude of the 2-D section.
 // Arguments:
 //   design = from fourarc_design()
 // Example:
@@ -1132,7 +1230,7 @@ module fourarc_wave_generator(d) {
     lay = fourarc_layout(d);
     fn = fourarc_get(d, "fn");
     printed = fourarc_get(d, "bearing") == "printed";
-    fit = printed ? fourarc_get(d, "clearance") : 0;
+    fit = printed ? fourarc_get(d, "cam_fit") : 0;
     nominal = fourarc_cam_outline(fourarc_design_cam(d), fourarc_get(lay, "cam_offset") + fit, _FA_CAM_SEGMENTS);
     bw = fourarc_get(d, "band_width");
     screw = fourarc_get(d, "set_screw");
@@ -1170,7 +1268,8 @@ function fourarc_flex_spline(d) =
     let (lay = fourarc_layout(d), fn = fourarc_get(d, "fn"),
          T = fourarc_flex_outline(d),
          W = _fa_circle(2 * fourarc_get(lay, "wall_out"), fn),
-         B = _fa_circle(2 * fourarc_get(lay, "wall_in"), fn),
+         // the bore's polygon as long as its circle, the cam's perimeter (an inscribed one is 8 um tight at $fn 96)
+         B = _fa_circle(2 * fourarc_get(lay, "wall_in") * (PI / fn) / sin(180 / fn), fn),
          centre = fourarc_get(d, "centre_hole"), bolts = fourarc_get(d, "output_bolts"),
          bc = fourarc_get(lay, "bolt_circle"), bh = fourarc_get(d, "output_bolt_hole"),
          holes = concat(
@@ -1206,8 +1305,10 @@ module fourarc_flex_spline(d) {
 // Description:
 //   The nominal toothed bore (fourarc_circular_outline(); for tooth =
 //   "conjugate" the flex tooth's envelope, fourarc_conjugate_bore()) grows by
-//   the whole `clearance` (round offset); the flex band stays nominal.  One
-//   linear_extrude, head_clearance + band_width tall; 2-D booleans only.
+//   the whole `clearance` (round offset); the flex band stays nominal.  A
+//   closing by tip_radius (grow, then shrink) then rounds the bore's concave
+//   corners, which are the ring's tooth tips.  One linear_extrude,
+//   head_clearance + band_width tall; 2-D booleans only.
 // Arguments:
 //   design = from fourarc_design()
 // Example:
@@ -1219,7 +1320,8 @@ module fourarc_circular_spline(d) {
     linear_extrude(height = fourarc_get(d, "head_clearance") + fourarc_get(d, "band_width"), convexity = 10)
         difference() {
             circle(d = fourarc_get(lay, "housing_d"), $fn = fn);
-            offset(r = fourarc_get(d, "clearance"), $fn = fn) fourarc_circular_outline(d);
+            offset(r = -fourarc_get(d, "tip_radius"), $fn = fn) offset(r = fourarc_get(d, "tip_radius"), $fn = fn)
+                offset(r = fourarc_get(d, "clearance"), $fn = fn) fourarc_circular_outline(d);
             for (i = [0 : n - 1]) rotate(30 + i * 360 / n) translate([0.5 * fourarc_get(lay, "housing_bolt_circle"), 0])
                 circle(d = fourarc_get(d, "housing_bolt_hole"), $fn = fn);
         }
@@ -1326,6 +1428,27 @@ function _fa_flank(d, r, m, thickness, low, high) =
     _fa_flex_form(d) == "cycloid"
         ? fourarc_cycloid_flank(r, fourarc_get(d, "rolling_radius") * m, thickness, low, high)
         : fourarc_involute_flank(r, fourarc_get(d, "pressure_angle"), thickness, low, high);
+
+// each corner [end, radius, parameter] of a flank rounded in turn (fourarc_round_corner), asserting it fits
+function _fa_corners(d, flank, z, m, corners, k = 0) =
+    k >= len(corners) ? flank :
+    let (c = corners[k], fits = c[1] <= 0 || _fa_corner_fits(flank, c[1], c[0]))
+    assert(fits, str(c[2], ": a ", c[1], " mm corner does not fit the teeth (module ", m, " mm)"))
+    let (fl = fourarc_round_corner(flank, c[1], c[0]),
+         ok = c[0] == "high" ? fl[1][len(fl[1]) - 1] > 0 : fl[1][0] < 180 / z)
+    assert(ok, str(c[2], ": ", c[1], " mm is too large for the teeth (module ", m, " mm)"))
+    _fa_corners(d, fl, z, m, corners, k + 1);
+
+// whether a corner of that radius finds a tangent point on the flank (fourarc_round_corner's search)
+function _fa_corner_fits(flank, radius, end) =
+    let (rho = flank[0], ang = flank[1], n = len(rho), high = end == "high",
+         xy = [for (i = [0 : n - 1]) rho[i] * [cos(ang[i]), sin(ang[i])]],
+         K = high ? rho[n - 1] - radius : rho[0] + radius)
+    len([for (i = [0 : n - 2])
+            let (dv = xy[i + 1] - xy[i], nin = [dv[1], -dv[0]] / norm(dv), q = xy[i] + radius * (high ? nin : -nin),
+                 A2 = dv * dv, B = 2 * (q * dv), C = q * q - K * K, disc = B * B - 4 * A2 * C)
+            if (disc >= 0) for (t = [(-B - sqrt(disc)) / (2 * A2), (-B + sqrt(disc)) / (2 * A2)])
+                if (t >= -1e-12 && t <= 1 + 1e-12) t]) > 0;
 
 // a tooth form's bump in its local frame on the neutral line: (tangent u, normal v)
 function _fa_to_local(form, arc_radius) = [for (p = fourarc_bump([form[0], form[1]])) [p[1], p[0] - arc_radius]];

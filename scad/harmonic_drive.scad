@@ -53,8 +53,14 @@ h = 1.5; // [0:0.05:20]
 /* [Print] */
 // flex-spline wall thickness under the teeth (neutral line mid-wall) [mm]
 wall = 1; // [0.3:0.05:10]
-// print clearance of fits and tooth flanks [mm]
+// tooth clearance: the circular spline's bore grows by this much [mm]
 clearance = 0.15; // [0:0.01:1]
+// radial clearance of the flex bore on the printed cam (0: perimeter-matched, run on grease; each 0.01 mm costs about 0.01 mm of long-axis reach) [mm]
+cam_fit = 0; // [-0.1:0.01:0.5]
+// radius of every tooth tip corner, both splines (a 0.4 mm nozzle rounds convex corners to about 0.2 mm anyway) [mm]
+tip_radius = 0.2; // [0:0.01:1]
+// radius of the flex teeth's root fillets (and of a standard circular spline's space corners) [mm]
+root_fillet = 0.2; // [0:0.01:1]
 // flex-spline material, for the bending-strain check
 material = "petg"; // [petg, pla, nylon, tpu]
 // free text shown in file headers
@@ -150,6 +156,9 @@ design = fourarc_design([
     ["h", h],
     ["wall", wall],
     ["clearance", clearance],
+    ["cam_fit", cam_fit],
+    ["tip_radius", tip_radius],
+    ["root_fillet", root_fillet],
     ["material", material],
     ["title", title],
     ["fn", fn],

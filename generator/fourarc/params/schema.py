@@ -93,8 +93,16 @@ PARAMS: tuple[Param, ...] = (
     # -- print --------------------------------------------------------------
     Param("wall", "float", 1.0, "flex-spline wall thickness under the teeth (neutral line mid-wall)",
           "Print", unit="mm", min=0.3, max=10.0, step=0.05),
-    Param("clearance", "float", 0.15, "print clearance of fits and tooth flanks", "Print",
-          unit="mm", min=0.0, max=1.0, step=0.01),
+    Param("clearance", "float", 0.15, "tooth clearance: the circular spline's bore grows by this much",
+          "Print", unit="mm", min=0.0, max=1.0, step=0.01),
+    Param("cam_fit", "float", 0.0,
+          "radial clearance of the flex bore on the printed cam (0: perimeter-matched, run on grease; "
+          "each 0.01 mm costs about 0.01 mm of long-axis reach)", "Print", unit="mm", min=-0.1, max=0.5,
+          step=0.01),
+    Param("tip_radius", "float", 0.2, "radius of every tooth tip corner, both splines (a 0.4 mm nozzle "
+          "rounds convex corners to about 0.2 mm anyway)", "Print", unit="mm", min=0.0, max=1.0, step=0.01),
+    Param("root_fillet", "float", 0.2, "radius of the flex teeth's root fillets (and of a standard "
+          "circular spline's space corners)", "Print", unit="mm", min=0.0, max=1.0, step=0.01),
     Param("material", "choice", "petg", "flex-spline material, for the bending-strain check", "Print",
           choices=("petg", "pla", "nylon", "tpu")),
     Param("title", "text", "", "free text shown in file headers", "Print", max_length=80),
