@@ -39,17 +39,19 @@ def openscad_command() -> str:
     return exe
 
 
-def _run(cmd: list[str], what: str, timeout: float, error_text_fails: bool = False) -> None:
+def _run(cmd: list[str], what: str, timeout: float) -> None:
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     except FileNotFoundError:
         raise RenderError(f"{what}: {cmd[0]} not found; {INSTALL_HINT}") from None
     except subprocess.TimeoutExpired:
         raise RenderError(f"{what}: OpenSCAD took longer than {timeout:.0f} s") from None
-    # a PNG export exits 0 even when an assert stopped the model (2021.01): look for ERROR too
-    if proc.returncode != 0 or (error_text_fails and "ERROR:" in proc.stderr):
+    # OpenSCAD exits 0 after some errors: a PNG export stopped by an assert, or a CGAL union that
+    # dropped an unclosed mesh ("ERROR: The given mesh is not closed!", 2021.01); an ERROR line fails
+    if proc.returncode != 0 or "ERROR:" in proc.stderr:
         lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
-        detail = next((ln for ln in lines if "ERROR" in ln or "WARNING" in ln), lines[-1] if lines else "")
+        errors = [ln for ln in lines if "ERROR" in ln]
+        detail = errors[-1] if errors else next((ln for ln in lines if "WARNING" in ln), lines[-1] if lines else "")
         raise RenderError(f"{what}: OpenSCAD failed (exit {proc.returncode}): {detail.strip()[:300]}")
 
 
@@ -83,5 +85,5 @@ def png(scad: Path, out: Path, size: tuple[int, int] = (800, 600), camera: str |
     with staged(out) as tmp:
         _run([xvfb, "-a", exe, "-q", *view, "--imgsize", f"{size[0]},{size[1]}", "--colorscheme", "Tomorrow",
               *(["--render"] if full_render else []), *defs, *extra, "-o", str(tmp), str(scad.resolve())],
-             out.stem, timeout, error_text_fails=True)
+             out.stem, timeout)
     return RenderResult(out, time.perf_counter() - start, out.stat().st_size)

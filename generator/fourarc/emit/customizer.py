@@ -27,7 +27,8 @@ from ..params.bearings import BEARINGS_618
 from .openscad import comment_text, scad_string
 
 #: Part names of the entry file's ``part`` drop-down.
-PART_CHOICES = ("all", "wave_generator", "flex_spline", "circular_spline", "motor_mount", "assembly")
+PART_CHOICES = ("all", "wave_generator", "flex_spline", "circular_spline", "motor_mount", "housing", "output_flange",
+                "end_cover", "assembly")
 #: The part the entry file opens with: F6 on it takes a fraction of a second, whereas "all" and
 #: "assembly" need one CGAL union of every part (minutes in 2021.01; fine for F5 preview).
 DEFAULT_PART = "flex_spline"
@@ -128,7 +129,7 @@ def entry_file() -> str:
         "/* [Part] */",
         "// what to draw: one part (F6 in under 2 s; the conjugate ring is swept natively), all printable parts",
         "// side by side, or the assembly",
-        "// (\"all\" and \"assembly\": preview with F5; F6 unions every part, minutes in OpenSCAD 2021.01)",
+        "// (\"all\" and \"assembly\": preview with F5; F6 needs OpenSCAD 2025: 2021.01 refuses it)",
         f"part = {scad_string(DEFAULT_PART)}; // [{', '.join(PART_CHOICES)}]",
         "// assembly only: distance the parts are pulled apart along the axis [mm]",
         "explode = 0; // [0:1:80]",
