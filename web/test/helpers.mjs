@@ -1,0 +1,61 @@
+// Shared by the web tests: paths, native OpenSCAD 2021.01 renders, a zip reader, skip reasons.
+import { execFileSync, spawnSync } from "node:child_process";
+import fs from "node:fs";
+import os from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import { stlTriangles, stlVolume } from "../src/stl.js";
+
+export const WEB = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
+export const ROOT = path.dirname(WEB);
+export const SLOW = Boolean(process.env.FOURARC_SLOW);
+
+export function which(cmd) {
+  const r = spawnSync("sh", ["-c", `command -v ${cmd}`], { encoding: "utf8" });
+  return r.status === 0 ? r.stdout.trim() : null;
+}
+
+/** Why the browser tests cannot run here (tools/ensure-web's reason or a missing tool), or null. */
+export function browserSkipReason() {
+  const marker = path.join(ROOT, "build", "web-skip");
+  if (fs.existsSync(marker)) return fs.readFileSync(marker, "utf8").trim();
+  if (!which("chromium")) return "chromium not found (install with: sudo apt-get install chromium)";
+  return null;
+}
+
+/** Volume of a part rendered by the machine's OpenSCAD (2021.01) from a preset, mm^3; null without it. */
+export function nativeVolume(preset, part) {
+  const exe = process.env.FOURARC_NATIVE_OPENSCAD || which("openscad");
+  if (!exe) return null;
+  const out = path.join(fs.mkdtempSync(path.join(os.tmpdir(), "fourarc-web-")), `${part}.stl`);
+  execFileSync(exe, ["-q", "--hardwarnings", "--export-format", "binstl", "-p", path.join(ROOT, "scad", "harmonic_drive.json"),
+                     "-P", preset, "-D", `part="${part}"`, "-o", out, path.join(ROOT, "scad", "harmonic_drive.scad")],
+               { stdio: "pipe", timeout: 900_000 });
+  return stlVolume(stlTriangles(fs.readFileSync(out)));
+}
+
+/** Entries of a stored or deflated zip: {name: Uint8Array} (stored entries only, as the page writes). */
+export function unzip(bytes) {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  let end = bytes.length - 22;
+  while (end >= 0 && view.getUint32(end, true) !== 0x06054b50) end--;
+  if (end < 0) throw new Error("no zip end record");
+  const count = view.getUint16(end + 10, true);
+  let at = view.getUint32(end + 16, true);
+  const out = {};
+  const dec = new TextDecoder();
+  for (let i = 0; i < count; i++) {
+    if (view.getUint32(at, true) !== 0x02014b50) throw new Error("bad central directory");
+    const method = view.getUint16(at + 10, true);
+    const size = view.getUint32(at + 20, true);
+    const nameLength = view.getUint16(at + 28, true);
+    const extra = view.getUint16(at + 30, true) + view.getUint16(at + 32, true);
+    const local = view.getUint32(at + 42, true);
+    const name = dec.decode(bytes.subarray(at + 46, at + 46 + nameLength));
+    if (method !== 0) throw new Error(`${name}: compressed entries not expected`);
+    const start = local + 30 + view.getUint16(local + 26, true) + view.getUint16(local + 28, true);
+    out[name] = bytes.subarray(start, start + size);
+    at += 46 + nameLength + extra;
+  }
+  return out;
+}
