@@ -13,7 +13,7 @@ PIP     := $(PY) -m pip install -q --disable-pip-version-check
 DESIGN  ?=
 FORMAT  ?= stl
 
-.PHONY: all print examples test test-slow step bench images readme golden scad clean openscad
+.PHONY: all print examples test test-slow step bench images readme golden scad clean openscad web test-web
 
 all: print
 
@@ -41,9 +41,29 @@ examples: $(RUN) openscad
 
 test: $(DEV) openscad
 	$(PY) -m pytest
+	@$(MAKE) --no-print-directory test-web
 
 test-slow: $(DEV) openscad
 	FOURARC_SLOW=1 FOURARC_SWEEP=300 $(PY) -m pytest
+	@FOURARC_SLOW=1 $(MAKE) --no-print-directory test-web
+
+# -- the web configurator (web/, OpenSCAD 2025 in WebAssembly): Node >= 18 and npm from the machine,
+# Debian's chromium for the browser test; `make web` serves the page on localhost and prints its URL
+WEB_PORT ?= 8016
+WASM_OPENSCAD := $(CURDIR)/web/tools/openscad-wasm.mjs
+WASM_SUITE := tests/test_native_agreement.py tests/test_native_asserts.py tests/test_native_output.py \
+              tests/test_native_conjugate.py
+
+web:
+	@sh tools/ensure-web serve
+	@test ! -f build/web-skip || { echo "fourarc: error: $$(cat build/web-skip)" >&2; exit 1; }
+	node web/tools/serve.mjs $(WEB_PORT)
+
+# the native suite again on the wasm build (OpenSCAD 2025.07, Manifold), then the node tests
+test-web: $(DEV) openscad
+	@sh tools/ensure-web
+	@if [ -f build/web-skip ]; then echo "fourarc: web tests SKIPPED: $$(cat build/web-skip)" >&2; else \
+	  FOURARC_OPENSCAD=$(WASM_OPENSCAD) $(PY) -m pytest -q $(WASM_SUITE) && (cd web && node --test test/); fi
 
 # STEP files of the cross-checked build123d solids, in build/step/<design>/
 step: $(DEV) openscad

@@ -64,3 +64,22 @@ def number(text: str) -> float:
 
 #: OpenSCAD 2021.01 writes DXF coordinates with 6 significant digits: about 1e-4 mm at 50 mm.
 DXF_TOLERANCE_MM = 1e-3
+
+
+def dxf_segments(text: str) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """Line segments of a DXF's ENTITIES: LINEs (OpenSCAD 2021.01) or closed LWPOLYLINEs (2025)."""
+    body = text[text.index("ENTITIES"):]
+    pairs = [(code.strip(), value.strip()) for code, value in zip(body.splitlines()[1::2], body.splitlines()[2::2])]
+    segments, entity, points, xs = [], None, [], None
+    for code, value in pairs + [("0", "EOF")]:
+        if code == "0":
+            if entity == "LWPOLYLINE" and len(points) > 1:
+                segments += list(zip(points, points[1:] + points[:1]))
+            entity, points = value, []
+        elif code in ("10", "11"):
+            xs = float(value)
+        elif code in ("20", "21"):
+            points.append((xs, float(value)))
+            if entity == "LINE" and len(points) == 2:
+                segments.append((points[0], points[1]))
+    return segments

@@ -13,7 +13,7 @@ import math
 import re
 
 import pytest
-from native_driver import DXF_TOLERANCE_MM, VECTORS, echo_driver, lit, run, LIBRARY  # noqa: F401
+from native_driver import DXF_TOLERANCE_MM, VECTORS, dxf_segments, echo_driver, lit, run, LIBRARY  # noqa: F401
 
 from fourarc.params.schema import PARAMS
 
@@ -195,10 +195,7 @@ def test_place_puts_children_on_the_tooth_frames(tmp_path, vectors):
     dxf = tmp_path / "place.dxf"
     proc = run(["-o", str(dxf), str(scad)])
     assert proc.returncode == 0, proc.stderr[-500:]
-    numbers = re.findall(r"^ *(1[01]|2[01])\n *(-?[0-9.eE+-]+)$", dxf.read_text(), flags=re.M)
-    xs = [float(v) for code, v in numbers if code in ("10", "11")]
-    ys = [float(v) for code, v in numbers if code in ("20", "21")]
-    vertices = set(zip(xs, ys))
+    vertices = {p for seg in dxf_segments(dxf.read_text()) for p in seg}
     from fourarc.geometry import cam as cam_mod
     import numpy as np
 

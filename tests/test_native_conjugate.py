@@ -14,7 +14,6 @@ Python outline's own 1 um simplification.
 from __future__ import annotations
 
 import math
-import re
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -23,7 +22,7 @@ import pytest
 import shapely
 import shapely.ops
 from conftest import EXAMPLES
-from native_driver import LIBRARY, echo_driver, lit, number, run
+from native_driver import LIBRARY, dxf_segments, echo_driver, lit, number, run
 
 from fourarc.geometry import conjugate, outlines
 from fourarc.geometry.design import Design
@@ -44,10 +43,7 @@ def _design_literal(inputs) -> str:
 
 
 def _dxf_region(path: Path) -> shapely.Geometry:
-    text = path.read_text(encoding="utf-8")
-    pattern = r"LINE\n +8\n0\n +10\n(\S+)\n +20\n(\S+)\n +11\n(\S+)\n +21\n(\S+)\n"
-    segments = [shapely.LineString([(float(a), float(b)), (float(c), float(d))])
-                for a, b, c, d in re.findall(pattern, text)]
+    segments = [shapely.LineString(seg) for seg in dxf_segments(path.read_text(encoding="utf-8"))]
     assert segments, f"no outline in {path.name}"
     return shapely.union_all(list(shapely.ops.polygonize(segments)))
 

@@ -50,7 +50,9 @@ def _native(out: Path, part: str, preset: str | None, values: dict) -> Path:
 
 
 def cases() -> list[tuple[str, Path, dict, bool]]:
-    out = [(c.stem, c, {}, True) for c in EXAMPLES]
+    """Every example from its preset (on the wasm build only the race example, unless FOURARC_SLOW=1)."""
+    out = [(c.stem, c, {}, True) for c in EXAMPLES
+           if not WASM or os.environ.get("FOURARC_SLOW") or c.stem == RACE_EXAMPLE]
     if WASM or os.environ.get("FOURARC_SLOW"):
         race = next(c for c in EXAMPLES if c.stem == RACE_EXAMPLE)
         out.append((f"{RACE_EXAMPLE}+bb6", race, {"output_bearing": "bb6"}, False))
@@ -96,7 +98,7 @@ def test_native_output_part_matches_python(meshes, part):
 
 
 def test_every_example_has_its_output_parts(meshes):
-    assert {name for name, _ in meshes if "+" not in name} == {c.stem for c in EXAMPLES}
+    assert {name for name, _ in meshes if "+" not in name} == {c[0] for c in cases() if c[3]}
     assert len(meshes) == len(cases()) * len(OUTPUT_PARTS)
 
 
