@@ -122,13 +122,13 @@ test("the zip holds every part, design.toml and design.json (= fourarc design --
 test("screenshot of the exploded assembly", { skip: skip ?? false, timeout: 900_000 }, async () => {
   await page.evaluate(async () => {
     await window.fourarc.loadPreset("robot_joint_40");
+    const explode = document.getElementById("explode");
+    explode.value = "25";
+    explode.dispatchEvent(new Event("input"));
     const part = document.getElementById("part");
     part.value = "assembly";
     part.dispatchEvent(new Event("change"));
     await window.fourarc.updated;
-    const explode = document.getElementById("explode");
-    explode.value = "30";
-    explode.dispatchEvent(new Event("input"));
   });
   const frames = await page.evaluate(() => window.fourarc.frames);
   await new Promise((r) => setTimeout(r, 300));
