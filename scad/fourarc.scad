@@ -650,6 +650,12 @@ function fourarc_trochoid_fillet(r_pitch, m, pressure_angle, shift, dedendum, ra
 // Example:
 //   fl = fourarc_round_corner(fourarc_involute_flank(40, 20, PI, 38.75, 41), 0.2, "high");
 function fourarc_round_corner(flank, radius, end, samples = 6) =
+    let (fl = _fa_round_corner(flank, radius, end, samples))
+    assert(!is_undef(fl), str("a ", radius, " mm corner does not fit the flank"))
+    fl;
+
+// fourarc_round_corner(), undef where no circle of that radius fits (callers name the parameter)
+function _fa_round_corner(flank, radius, end, samples = 6) =
     radius <= 0 ? flank :
     let (rho = flank[0], ang = flank[1], n = len(rho), high = end == "high",
          xy = [for (i = [0 : n - 1]) rho[i] * [cos(ang[i]), sin(ang[i])]],
@@ -661,7 +667,7 @@ function fourarc_round_corner(flank, radius, end, samples = 6) =
                         let (r = sqrt(disc), ok = [for (t = [(-B - r) / (2 * A2), (-B + r) / (2 * A2)])
                                                        if (t >= -1e-12 && t <= 1 + 1e-12) t])
                         if (len(ok) > 0) [i, high ? max(ok) : min(ok), nn]])
-    assert(len(sols) > 0, str("a ", radius, " mm corner does not fit the flank"))
+    len(sols) == 0 ? undef :
     let (sol = high ? sols[len(sols) - 1] : sols[0], i = sol[0],
          T = xy[i] + sol[1] * (xy[i + 1] - xy[i]), C = T + radius * sol[2], U = C * (bound / norm(C)),
          b0 = atan2(T[1] - C[1], T[0] - C[0]),
@@ -1455,23 +1461,11 @@ function _fa_flank(d, r, m, thickness, low, high) =
 // each corner [end, radius, parameter] of a flank rounded in turn (fourarc_round_corner), asserting it fits
 function _fa_corners(d, flank, z, m, corners, k = 0) =
     k >= len(corners) ? flank :
-    let (c = corners[k], fits = c[1] <= 0 || _fa_corner_fits(flank, c[1], c[0]))
-    assert(fits, str(c[2], ": a ", c[1], " mm corner does not fit the teeth (module ", m, " mm)"))
-    let (fl = fourarc_round_corner(flank, c[1], c[0]),
-         ok = c[0] == "high" ? fl[1][len(fl[1]) - 1] > 0 : fl[1][0] < 180 / z)
-    assert(ok, str(c[2], ": ", c[1], " mm is too large for the teeth (module ", m, " mm)"))
+    let (c = corners[k], fl = _fa_round_corner(flank, c[1], c[0]))
+    assert(!is_undef(fl), str(c[2], ": a ", c[1], " mm corner does not fit the teeth (module ", m, " mm)"))
+    assert(c[1] <= 0 || (c[0] == "high" ? fl[1][len(fl[1]) - 1] > 0 : fl[1][0] < 180 / z),
+           str(c[2], ": ", c[1], " mm is too large for the teeth (module ", m, " mm)"))
     _fa_corners(d, fl, z, m, corners, k + 1);
-
-// whether a corner of that radius finds a tangent point on the flank (fourarc_round_corner's search)
-function _fa_corner_fits(flank, radius, end) =
-    let (rho = flank[0], ang = flank[1], n = len(rho), high = end == "high",
-         xy = [for (i = [0 : n - 1]) rho[i] * [cos(ang[i]), sin(ang[i])]],
-         K = high ? rho[n - 1] - radius : rho[0] + radius)
-    len([for (i = [0 : n - 2])
-            let (dv = xy[i + 1] - xy[i], nin = [dv[1], -dv[0]] / norm(dv), q = xy[i] + radius * (high ? nin : -nin),
-                 A2 = dv * dv, B = 2 * (q * dv), C = q * q - K * K, disc = B * B - 4 * A2 * C)
-            if (disc >= 0) for (t = [(-B - sqrt(disc)) / (2 * A2), (-B + sqrt(disc)) / (2 * A2)])
-                if (t >= -1e-12 && t <= 1 + 1e-12) t]) > 0;
 
 // a tooth form's bump in its local frame on the neutral line: (tangent u, normal v)
 function _fa_to_local(form, arc_radius) = [for (p = fourarc_bump([form[0], form[1]])) [p[1], p[0] - arc_radius]];
