@@ -1,5 +1,12 @@
-// The design object of `fourarc design --json` ({inputs, results, warnings}) from the library's echo
-// (src/design.scad), and the design's TOML. Plain JS, no DOM.
+// The design object of `fourarc design --json` ({inputs, results, as_assembled, warnings}) from the
+// library's echo (src/design.scad), its warnings with Python's texts, and the design's TOML. Plain JS,
+// no DOM. Left out: the simulation's mesh-check warnings (fourarc.sim.check_mesh), and the as-assembled
+// line when the fits leave slack (null, with one warning): both need Python.
+
+/** The design-report entry: the Customizer entry without its fourarc_drive() call, then src/design.scad. */
+export function reportSource(entry, report) {
+  return entry.replace(/^fourarc_drive\(design, part, explode\);\s*$/m, "") + "\n" + report;
+}
 
 /** A number sent as "+c1:c2:c3:e" (mantissa in 5-digit chunks, exponent) or "0" / "null". */
 export function exactNumber(text) {
@@ -25,18 +32,137 @@ export function typedInputs(controls, values) {
   return inputs;
 }
 
-/** {inputs, results, warnings} plus the assembly heights (layout) from the report's echo lines. */
-export function parseReport(echo, controls, values) {
-  const results = {};
-  const layout = {};
+/** The report's echo lines: {results, assembled, fits, aux, layout}, numbers exact. */
+function readEcho(echo) {
+  const out = { results: {}, assembled: {}, fits: [], aux: {}, layout: {} };
   for (const line of echo.split("\n")) {
+    const fit = line.match(/^ECHO: "FA\|fit\|(\w+)\|([^|]+)\|(.*)"$/);
+    if (fit) { out.fits.push({ name: fit[3], parameter: fit[1], gap: exactNumber(fit[2]) }); continue; }
     const m = line.match(/^ECHO: "FA\|(\w+)\|(\w+)\|(.*)"$/);
     if (!m) continue;
-    if (m[1] === "results") results[m[2]] = exactNumber(m[3]);
-    else if (m[1] === "layout") layout[m[2]] = exactNumber(m[3]);
-    else layout[m[2]] = m[3];
+    if (m[1] === "text") out.layout[m[2]] = m[3];
+    else if (m[1] in out) out[m[1]][m[2]] = m[3] === "true" ? true : m[3] === "false" ? false : exactNumber(m[3]);
   }
-  return { design: { inputs: typedInputs(controls, values), results, warnings: [] }, layout };
+  return out;
+}
+
+/** The as_assembled object of `fourarc design --json` (null values where the ring model is needed). */
+function asAssembled(a, fits) {
+  const known = a.long_axis_radius !== null;
+  return {
+    long_axis_radius: a.long_axis_radius, long_axis_error: a.long_axis_error,
+    short_axis_radius: a.short_axis_radius, delta: a.delta, delta_error: a.delta_error,
+    max_deviation_AB: a.max_deviation_AB, cam_contact_deg: known ? [a.cam_contact_lo, a.cam_contact_hi] : null,
+    hoop_strain: a.hoop_strain, fits,
+  };
+}
+
+/** How far the assembled long-axis radius may stray, mm (geometry/design.py ASSEMBLED_TOLERANCE). */
+const ASSEMBLED_TOLERANCE = 0.02;
+
+/** The design warnings of `fourarc design` (geometry/design.py Design.warnings), same texts. */
+export function designWarnings(inputs, results, assembled, aux) {
+  const r = results;
+  const out = [];
+  if (!(inputs.lambda >= 0.98 && inputs.lambda <= 1.02))
+    out.push(`lambda: ${pyFormat(inputs.lambda, "g")} is outside the paper's range 0.98-1.02`);
+  if (r.h_consistent < -1e-9)
+    out.push(`h: the kinematically consistent offset h_consistent = ${pyFormat(r.h_consistent, ".4f")} mm ` +
+             "is negative (impossible) for this lambda; eq (24) cannot hold");
+  if (r.root_margin < 0) {
+    const hint = aux.dedendum_max > 0 ? ` or a flex dedendum <= ${pyFormat(aux.dedendum_max, ".3f")} modules` : "";
+    out.push(`h: the flex tooth root lies ${pyFormat(-r.root_margin, ".3f")} mm inside the wall; use ` +
+             `h >= ${pyFormat(aux.h_min, ".3f")} mm${hint} (an error when building parts)`);
+  }
+  if (r.strain_max > r.strain_limit)
+    out.push(`wall: bending strain ${pyFormat(100 * r.strain_max, ".2f")} % of the ${pyFormat(aux.rim_thickness, ".2f")} ` +
+             `mm rim under the teeth exceeds the ${inputs.material} limit ${pyFormat(100 * r.strain_limit, ".2f")} %`);
+  const fit = inputs.bearing === "printed" ? "cam_fit" : "df";
+  if (assembled.long_axis_radius === null) {
+    out.push(`${fit}: the fits leave ${pyFormat(aux.slack, ".3f")} mm of radial slack; the as-assembled line ` +
+             "(as_assembled, assembled_* results) needs the ring model of `fourarc design` (Python) and is null here");
+  } else {
+    if (Math.abs(assembled.long_axis_error) > ASSEMBLED_TOLERANCE)
+      out.push(`${fit}: the assembled flex spline reaches ${pyFormat(assembled.long_axis_error, "+.3f")} mm from the ` +
+               `design long-axis radius (delta ${pyFormat(assembled.delta, ".3f")} instead of ${pyFormat(r.delta, ".3f")} mm)`);
+    if (assembled.hoop_strain > 0.25 * r.strain_limit)
+      out.push(`cam_fit: the cam stretches the flex bore by ${pyFormat(100 * assembled.hoop_strain, ".2f")} % ` +
+               "(a quarter of the bending-strain limit or more)");
+  }
+  if (r.undercut)
+    out.push(`addendum: the flex teeth (Zt = ${pyFormat(r.Zt, ".2f")}) are undercut ` +
+             `(fewer than ${pyFormat(r.undercut_min_teeth, ".1f")})`);
+  return out;
+}
+
+/** {inputs, results, as_assembled, warnings} plus the assembly heights (layout) from the report's echo. */
+export function parseReport(echo, controls, values) {
+  const e = readEcho(echo);
+  const inputs = typedInputs(controls, values);
+  const asAsm = asAssembled(e.assembled, e.fits);
+  const design = { inputs, results: e.results, as_assembled: asAsm,
+                   warnings: designWarnings(inputs, e.results, asAsm, e.aux) };
+  return { design, layout: e.layout };
+}
+
+/** Exact decimal digits of a finite double: {digits (no leading zeros), point: digits before the point}. */
+function exactDecimal(x) {
+  const view = new DataView(new ArrayBuffer(8));
+  view.setFloat64(0, Math.abs(x));
+  const bits = view.getBigUint64(0);
+  const biased = Number(bits >> 52n);
+  let mant = bits & ((1n << 52n) - 1n);
+  let exp = biased - 1075;
+  if (biased === 0) exp = -1074; else mant |= 1n << 52n;
+  if (mant === 0n) return { digits: "0", point: 1 };
+  let digits;
+  let point;
+  if (exp >= 0) { digits = (mant << BigInt(exp)).toString(); point = digits.length; }
+  else { digits = (mant * 5n ** BigInt(-exp)).toString(); point = digits.length + exp; }
+  return { digits, point };
+}
+
+/** Round exact decimal digits to `keep` leading digits, half to even (Python's rounding). */
+function roundDigits({ digits, point }, keep) {
+  if (keep < 0) return { digits: "0", point };
+  if (digits.length <= keep) return { digits: digits.padEnd(keep, "0"), point };
+  let head = keep > 0 ? BigInt(digits.slice(0, keep)) : 0n;
+  const rest = digits.slice(keep);
+  const half = rest[0] > "5" || (rest[0] === "5" && /[1-9]/.test(rest.slice(1)));
+  const tie = rest[0] === "5" && !/[1-9]/.test(rest.slice(1));
+  if (half || (tie && head % 2n === 1n)) head += 1n;
+  let s = head.toString();
+  if (keep === 0) s = head === 0n ? "" : s;
+  if (s.length > keep) return { digits: s.slice(0, keep === 0 ? 1 : keep), point: point + 1, grew: true };
+  return { digits: s.padStart(keep, "0"), point };
+}
+
+/** Python's format(x, spec) for the specs the warnings use: ".Nf", "+.Nf" and "g". */
+export function pyFormat(x, spec) {
+  const sign = x < 0 || Object.is(x, -0) ? "-" : spec.startsWith("+") ? "+" : "";
+  const ex = exactDecimal(x);
+  if (spec.endsWith("f")) {
+    const places = Number(spec.replace(/[^0-9]/g, ""));
+    const r = roundDigits(ex, ex.point + places);
+    let int = r.digits.slice(0, Math.max(r.point, 0)) || "0";
+    let frac = r.point < 0 ? "0".repeat(-r.point) + r.digits : r.digits.slice(r.point);
+    frac = frac.padEnd(places, "0").slice(0, places);
+    int = int.replace(/^0+(?=\d)/, "");
+    return sign + int + (places ? "." + frac : "");
+  }
+  // "g": 6 significant digits, trailing zeros dropped, exponent form outside 1e-4 <= |x| < 1e6
+  if (x === 0) return sign + "0";
+  const r = roundDigits(ex, 6);
+  const e10 = r.point - 1;
+  const digits = r.digits.replace(/0+$/, "") || "0";
+  if (e10 < -4 || e10 >= 6) {
+    const mant = digits.length > 1 ? `${digits[0]}.${digits.slice(1)}` : digits;
+    return `${sign}${mant}e${e10 < 0 ? "-" : "+"}${String(Math.abs(e10)).padStart(2, "0")}`;
+  }
+  if (e10 < 0) return `${sign}0.${"0".repeat(-e10 - 1)}${digits}`;
+  const int = digits.slice(0, e10 + 1).padEnd(e10 + 1, "0");
+  const frac = digits.slice(e10 + 1);
+  return sign + int + (frac ? "." + frac : "");
 }
 
 /** The design as a flat TOML file (unset optional parameters left out), as examples/*.toml. */
