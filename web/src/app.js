@@ -182,7 +182,8 @@ async function checkDesign() {
   const r = report.design.results;
   $("report").textContent = `ratio ${r.ratio}:1   R0 ${r.R0.toFixed(4)}   R1 ${r.R1.toFixed(4)}   E ${r.E.toFixed(4)}   ` +
     `mt ${r.mt.toFixed(4)}   Zt ${r.Zt.toFixed(4)}\noutput bearing ${report.layout.output_bearing}   ` +
-    `strain ${(100 * r.strain_max).toFixed(3)} % (limit ${(100 * r.strain_limit).toFixed(1)} %)`;
+    `strain ${(100 * r.strain_max).toFixed(3)} % (limit ${(100 * r.strain_limit).toFixed(1)} %)` +
+    report.design.warnings.map((w) => `\nwarning: ${w}`).join("");
   return report;
 }
 
