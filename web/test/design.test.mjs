@@ -27,7 +27,7 @@ const PRESETS = Object.keys(spec.presets);
 
 /** [preset, {name: value}] pairs: the presets, then the variants (all presets with FOURARC_SLOW). */
 function cases() {
-  const variants = [{ tooth: "involute" }, { flex_tooth: "cycloid" }, { bearing: "61816", df: "101" }, { cam_fit: "-0.05" },
+  const variants = [{ tooth: "involute" }, { flex_tooth: "cycloid" }, { bearing: "61816", df: "101", h: "1.5" }, { cam_fit: "-0.05" },
                     { cam_fit: "0.1" }, { lambda: "1.03", material: "pla", wall: "2.8", h: "2.8" }];
   const out = PRESETS.map((p) => [p, {}]);
   for (const v of variants) for (const p of SLOW ? PRESETS : ["robot_joint_40"]) out.push([p, v]);
