@@ -37,7 +37,7 @@ def test_random_designs_agree_natively(values, tmp_path_factory):
         design.flex_tooth, design.circular_space  # noqa: B018
         generate_files(design, "x")
     except ParamError as err:  # tooth forms that cannot exist are the sweep's rejects too
-        assume(not err.param.startswith(("addendum", "dedendum", "rolling")))
+        assume(not err.param.startswith(("addendum", "dedendum", "rolling", "tip_radius", "root_fillet")))
         raise
     tmp = tmp_path_factory.mktemp("native-sweep")
     # numbers and point lists: the closed-form tooth pair (a conjugate ring has no point-list twin)

@@ -77,8 +77,9 @@ def test_random_designs_build_and_render(values, tmp_path_factory):
     design = Design(validate(values))
     try:
         design.flex_tooth, design.circular_space  # noqa: B018
-    except ParamError as err:  # a tooth form that cannot exist (pointed, crossing flanks) is rejected
-        assume(err.param.startswith(("addendum", "dedendum", "rolling")) is False)
+    except ParamError as err:  # a tooth form that cannot exist (pointed, crossing flanks, no room for
+        # its corner radii: a root land of a few um takes no fillet) is rejected, naming the parameter
+        assume(err.param.startswith(("addendum", "dedendum", "rolling", "tip_radius", "root_fillet")) is False)
     folder = tmp_path_factory.mktemp("sweep")
     for name, text in generate_files(design, "sweep").items():
         (folder / name).write_text(text)

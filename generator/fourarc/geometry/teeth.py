@@ -256,14 +256,20 @@ def _form(spec: SplineTeeth, low: float, high: float, thickness: float, samples:
     for end, radius, param in corners:
         if radius <= 0.0:
             continue
+        land = 2.0 * (rho[-1] * ang[-1] if end == "high" else rho[0] * (math.pi / spec.z - ang[0]))
         try:
             rho, ang = round_corner(rho, ang, radius, end)
         except ValueError:
-            raise ParamError(param, f"a {radius:g} mm corner does not fit the teeth "
-                             f"(module {spec.module:.3g} mm)") from None
+            raise ParamError(param, _corner_message(radius, end, land, spec.module)) from None
         if (end == "high" and ang[-1] <= 0.0) or (end == "low" and ang[0] >= math.pi / spec.z):
-            raise ParamError(param, f"{radius:g} mm is too large for the teeth (module {spec.module:.3g} mm)")
+            raise ParamError(param, _corner_message(radius, end, land, spec.module))
     return ToothForm(rho, ang, spec.pitch_radius, low, high, spec.z)
+
+
+def _corner_message(radius: float, end: str, land: float, module: float) -> str:
+    where = "tip land" if end == "high" else "root land"
+    return (f"a {radius:g} mm corner does not fit: the {where} is {land:.3f} mm wide "
+            f"(module {module:.3g} mm); lower it, or the {'addendum' if end == 'high' else 'dedendum'}")
 
 
 def external_tooth(spec: SplineTeeth, samples: int = 12) -> ToothForm:
@@ -282,8 +288,8 @@ def external_tooth(spec: SplineTeeth, samples: int = 12) -> ToothForm:
                  (("high", spec.tip_radius, "tip_radius"), ("low", spec.root_fillet, "root_fillet")),
                  generated_root=spec.root_fillet if spec.tooth == "involute" else 0.0, check=_check_external)
     if spec.tooth == "involute" and spec.root_fillet > 0.0 and form.ang[0] >= math.pi / spec.z:
-        raise ParamError("root_fillet", f"{spec.root_fillet:g} mm is too large for the teeth "
-                         f"(module {spec.module:.3g} mm)")
+        raise ParamError("root_fillet", f"a {spec.root_fillet:g} mm rack tip does not fit the root "
+                         f"(module {spec.module:.3g} mm); lower it, or the dedendum")
     return form
 
 
