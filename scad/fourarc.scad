@@ -83,7 +83,10 @@ _FOURARC_SCHEMA = [
     ["mount_thickness", "float", 5, 2, 30, [], undef],
     ["head_clearance", "float", 4, 0, 30, [], undef],
     ["nema_hole", "float", 3.4, 2, 6, [], undef],
-    ["pilot_diameter", "float", 22.4, 10, 40, [], undef]
+    ["pilot_diameter", "float", 22.4, 10, 40, [], undef],
+    ["cam_shape", "choice", "four_arc", undef, undef, ["four_arc", "sinusoid"], undef],
+    ["friction", "float", 0.08, 0, 1, [], undef],
+    ["target_torque", "float", -1, 0, 10000, [], -1]
 ];
 // 618xx thin-section bearings: [name, bore, OD, width] in mm (ISO 15).
 _FOURARC_BEARINGS = [

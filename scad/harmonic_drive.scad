@@ -128,6 +128,14 @@ nema_hole = 3.4; // [2:0.1:6]
 // hole for the NEMA 17 pilot boss (22 mm) [mm]
 pilot_diameter = 22.4; // [10:0.1:40]
 
+/* [Rating] */
+// wave-generator shape for rating and simulation only (sinusoid: eq 1, same delta; parts are four-arc)
+cam_shape = "four_arc"; // [four_arc, sinusoid]
+// friction coefficient at cam and teeth (greased PTFE-filled on PETG)
+friction = 0.08; // [0:0.01:1]
+// output torque the drive must carry; build warns below it (unset: none) [N*m] (-1 = unset)
+target_torque = -1; // [-1:0.1:10000]
+
 /* [Hidden] */
 $fn = fn;
 design = fourarc_design([
@@ -182,6 +190,9 @@ design = fourarc_design([
     ["mount_thickness", mount_thickness],
     ["head_clearance", head_clearance],
     ["nema_hole", nema_hole],
-    ["pilot_diameter", pilot_diameter]
+    ["pilot_diameter", pilot_diameter],
+    ["cam_shape", cam_shape],
+    ["friction", friction],
+    ["target_torque", target_torque]
 ]);
 fourarc_drive(design, part, explode);

@@ -38,7 +38,7 @@ def write_design(args: argparse.Namespace, out: Path | Callable[[str], Path]) ->
     check = check_mesh(design)  # the engagement simulation's design check (section 4)
     if getattr(args, "strict", False):
         check.require_no_interference()
-    for warning in [*design.warnings(), *check.warnings]:
+    for warning in [*design.warnings(), *check.warnings, *_torque_warning(design)]:
         print(f"warning: {warning}", file=sys.stderr)
     if callable(out):
         out = out(name)
@@ -46,6 +46,20 @@ def write_design(args: argparse.Namespace, out: Path | Callable[[str], Path]) ->
         return name, write_files(out, files)
     except OSError as err:
         raise EnvironmentFault(f"cannot write to {out}: {err.strerror or err}") from None
+
+
+def _torque_warning(design) -> list[str]:  # noqa: ANN001
+    """`target_torque` against the `fourarc rate --fast` rated torque (only when a target is set)."""
+    target = design.inputs["target_torque"]
+    if target is None:
+        return []
+    from ..rating.model import rate
+
+    r = rate(design, fast=True, convergence=False)
+    if r["rated_torque_Nm"] is not None and r["rated_torque_Nm"] < target:
+        return [f"target_torque: rated torque {r['rated_torque_Nm']:.3f} N m (limited by {r['limited_by']}, "
+                f"`fourarc rate --fast`) is below the target {target:g} N m"]
+    return []
 
 
 def run(args: argparse.Namespace) -> int:

@@ -36,8 +36,13 @@ def run(args: argparse.Namespace) -> int:
     if args.strict:
         check.require_no_interference()
     if args.json:
+        from ..rating.model import rate
+
         obj = design_object(design)
         obj["warnings"].extend(check.warnings)
+        rating = rate(design, fast=True, convergence=False)  # `fourarc rate --fast`
+        obj["results"]["rated_torque_Nm"] = rating["rated_torque_Nm"]
+        obj["results"]["limited_by"] = rating["limited_by"]
         sys.stdout.write(to_json(obj))
     else:
         sys.stdout.write(text_report(design, name) + "".join(f"warning: {w}\n" for w in check.warnings))

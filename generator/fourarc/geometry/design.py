@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
 
-from ..params.schema import Inputs, ParamError
+from ..params.schema import Inputs, ParamError, check_printable
 from . import cam as cam_mod
 from . import kinematics as kin
 from . import teeth as teeth_mod
@@ -107,6 +107,7 @@ class Design:
 
     def check_buildable(self) -> None:
         """Raise for what a design report only warns about but a part cannot have."""
+        check_printable(self.inputs.values)
         if self.root_margin < 0.0:
             raise ParamError("h", self._root_message())
         self.flex_tooth, self.circular_space  # noqa: B018 - raises on impossible teeth

@@ -15,11 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..params.materials import MATERIALS
 from .cam import SQRT2, FourArcCam
 
 #: Allowable bending strain for repeated flexing of printed parts, about a
-#: quarter of each material's yield strain (PLA ~2 %, PETG ~4 %, nylon ~6 %, TPU > 20 %).
-STRAIN_LIMITS: dict[str, float] = {"pla": 0.005, "petg": 0.010, "nylon": 0.015, "tpu": 0.050}
+#: quarter of each material's yield strain; read from the one material table.
+STRAIN_LIMITS: dict[str, float] = {name: m.strain_limit for name, m in MATERIALS.items()}
 
 
 def reduction_ratio(zc: int, zf: int) -> float:

@@ -161,6 +161,14 @@ PARAMS: tuple[Param, ...] = (
           unit="mm", min=2.0, max=6.0, step=0.1),
     Param("pilot_diameter", "float", 22.4, "hole for the NEMA 17 pilot boss (22 mm)", "Parts",
           unit="mm", min=10.0, max=40.0, step=0.1),
+    # -- load rating (`fourarc rate`) -----------------------------------------
+    Param("cam_shape", "choice", "four_arc",
+          "wave-generator shape for rating and simulation only (sinusoid: eq 1, same delta; parts are four-arc)",
+          "Rating", choices=("four_arc", "sinusoid")),
+    Param("friction", "float", 0.08, "friction coefficient at cam and teeth (greased PTFE-filled on PETG)",
+          "Rating", min=0.0, max=1.0, step=0.01),
+    Param("target_torque", "float", None, "output torque the drive must carry; build warns below it (unset: none)",
+          "Rating", unit="N*m", min=0.0, max=10000.0, step=0.1, optional=True, unset_scad=-1),
 )
 
 BY_NAME: Mapping[str, Param] = MappingProxyType({p.name: p for p in PARAMS})
@@ -279,6 +287,13 @@ def check_rules(values: Mapping[str, Any]) -> None:
     if R0 <= 0.1 * values["df"] / 2.0:
         raise ParamError("lambda", f"the deformation delta = {delta:.4g} mm is too large for df "
                          f"(arc radius R0 = {R0:.4g} mm, eq 9)")
+
+
+def check_printable(values: Mapping[str, Any]) -> None:
+    """Rules for making parts only: the printed wave generator is always the four-arc cam."""
+    if values["cam_shape"] != "four_arc":
+        raise ParamError("cam_shape", f"{values['cam_shape']!r} is for `fourarc rate`/`simulate` only; "
+                         "parts are built with the four-arc cam (set cam_shape = \"four_arc\")")
 
 
 def validate(values: Mapping[str, Any]) -> Inputs:

@@ -1,0 +1,179 @@
+"""Where each flex tooth meets the circular spline as the output turns: gaps, contact points, normals.
+
+Rigid geometry as printed, exactly the simulation's (:mod:`fourarc.sim.bodies`):
+the printed flex cells on the neutral line at wave-generator angle 0, slid along
+it by R beta when the output turns by beta (wave generator and circular spline
+held), against the printed bore. Per tooth, bisection on beta finds the first
+touch; the smallest over teeth is the simulation's backlash that way. The
+contact point and normal come from the shortest segment just before the touch.
+
+Each contact is then mapped into the undeformed band (tooth k at polar angle
+2 pi k / Zf on the circle of radius df/2, as :func:`fourarc.geometry.outlines.flex_outline`
+places it), where the finite-element band lives: the same local (u, v) tooth
+coordinates, the same local normal components.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+
+from ..geometry import outlines
+from ..geometry.design import Design
+from ..sim.bodies import bodies
+
+#: Search limit per direction, as a fraction of the flex angular pitch (the simulation's).
+LIMIT_PITCH = 0.25
+_BISECTIONS = 36
+#: The shortest segment for the contact normal is taken this far (mm) before the touch.
+_NORMAL_GAP_MM = 2e-3
+
+
+def sim_cam(design: Design) -> str:
+    """The simulation's cam name for the design's ``cam_shape``."""
+    return "sinusoid" if design.inputs["cam_shape"] == "sinusoid" else "fourarc"
+
+
+@dataclass(frozen=True)
+class Contacts:
+    """Teeth that touch within the search limit when the output turns one way.
+
+    ``beta`` (rad) is the output turn to first touch; in the undeformed band's
+    frame ``point`` (mm) is the contact, ``normal`` the unit direction of the
+    force on the flex tooth, ``gap_mm`` beta times the closing speed along the
+    normal of a rigid turn of the band, ``closing`` that speed (mm/rad),
+    ``moment_arm`` the torque about the axis per N of contact force (mm).
+    ``ring_point`` is the contact on the circular spline (wave-generator frame).
+    """
+
+    tooth: NDArray
+    beta: NDArray
+    point: NDArray
+    normal: NDArray
+    closing: NDArray
+    moment_arm: NDArray
+    ring_point: NDArray
+    ring_normal: NDArray
+    backlash_rad: float
+
+    @property
+    def gap_mm(self) -> NDArray:
+        return self.beta * self.closing
+
+    @property
+    def radial_in(self) -> NDArray:
+        """Inward radial component of each contact's unit force on the flex tooth (separating force)."""
+        er = self.point / np.linalg.norm(self.point, axis=1)[:, None]
+        return -np.einsum("ij,ij->i", self.normal, er)
+
+
+def _ring(design: Design) -> shapely.Polygon:
+    bore = outlines.printed_circular_outline(design)
+    r_out = float(np.hypot(bore[:, 0], bore[:, 1]).max()) + 2.0 * design.mt
+    a = np.linspace(0.0, 2.0 * math.pi, 720, endpoint=False)
+    return shapely.Polygon(r_out * np.stack([np.cos(a), np.sin(a)], -1), holes=[bore])
+
+
+def first_contacts(design: Design, sign: float = 1.0) -> Contacts:
+    """Per-tooth first contact when the output turns ``sign`` (+1 ccw, -1 cw) from wave-generator angle 0."""
+    b = bodies(design, sim_cam(design))
+    zf, L, R = b.zf, b.line.perimeter, b.line.R
+    cell = b.cell_printed.polygon
+    ring = _ring(design)
+    shapely.prepare(ring)
+    s0 = np.arange(zf) * (L / zf)
+    limit = LIMIT_PITCH * 2.0 * math.pi / zf
+
+    def cells(beta: NDArray, teeth: NDArray) -> NDArray:
+        pts, nrm, _ = b.line.frame(s0[teeth] + sign * R * beta)
+        tan = np.stack([-nrm[:, 1], nrm[:, 0]], axis=-1)
+        xy = pts[:, None, :] + cell[None, :, 1:2] * nrm[:, None, :] + cell[None, :, 0:1] * tan[:, None, :]
+        return shapely.polygons(xy)
+
+    teeth = np.arange(zf)
+    reach = shapely.intersects(cells(np.full(zf, limit), teeth), ring)
+    teeth = teeth[reach]
+    lo, hi = np.zeros(teeth.size), np.full(teeth.size, limit)
+    jammed = shapely.intersects(cells(lo, teeth), ring)
+    hi[jammed] = 0.0
+    for _ in range(_BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        hit = shapely.intersects(cells(mid, teeth), ring)
+        hi = np.where(hit, mid, hi)
+        lo = np.where(hit, lo, mid)
+    beta = hi
+    backlash = float(beta.min()) if beta.size else limit
+    # contact point and normal from the shortest segment just before the touch
+    rate = R * b.speed_bound
+    before = np.maximum(beta - _NORMAL_GAP_MM / rate, 0.0)
+    line = shapely.shortest_line(cells(before, teeth), ring)
+    ends = shapely.get_coordinates(line).reshape(-1, 2, 2)  # flex point, ring point
+    vec = ends[:, 0] - ends[:, 1]
+    length = np.linalg.norm(vec, axis=1)
+    ok = length > 1e-9
+    normal_xy = vec / np.where(ok, length, 1.0)[:, None]
+    contact_xy = 0.5 * (ends[:, 0] + ends[:, 1])
+    # to the tooth's local frame at its touching pose, then to the undeformed band
+    pts, nrm, _ = b.line.frame(s0[teeth] + sign * R * beta)
+    tan = np.stack([-nrm[:, 1], nrm[:, 0]], axis=-1)
+    rel = contact_xy - pts
+    u, v = np.einsum("ij,ij->i", rel, tan), np.einsum("ij,ij->i", rel, nrm)
+    nu, nv = np.einsum("ij,ij->i", normal_xy, tan), np.einsum("ij,ij->i", normal_xy, nrm)
+    alpha = 2.0 * math.pi * teeth / zf
+    er = np.stack([np.cos(alpha), np.sin(alpha)], -1)
+    et = np.stack([-np.sin(alpha), np.cos(alpha)], -1)
+    point = (R + v)[:, None] * er + u[:, None] * et
+    normal = nu[:, None] * et + nv[:, None] * er
+    # a rigid turn by sign d_beta moves the point by sign d_beta z x p: it closes the gap at
+    # -sign (p x n) per radian, which is also the contact force's moment arm
+    moment = -(point[:, 0] * normal[:, 1] - point[:, 1] * normal[:, 0]) * sign
+    keep = ok & (moment > 0.0) & ~jammed
+    closing = moment
+    return Contacts(tooth=teeth[keep], beta=beta[keep], point=point[keep], normal=normal[keep],
+                    closing=closing[keep], moment_arm=moment[keep], ring_point=ends[keep, 1],
+                    ring_normal=-normal_xy[keep], backlash_rad=backlash)
+
+
+def engagement_depth(design: Design) -> float:
+    """Radial overlap (mm) of the printed flex tips at the long axis with the printed ring's tips:
+    how far a loaded flex tooth must be pushed in before it can skip a ring tooth."""
+    b = bodies(design, sim_cam(design))
+    s0 = np.arange(b.zf) * (b.line.perimeter / b.zf)
+    pts, nrm, _ = b.line.frame(s0)
+    tan = np.stack([-nrm[:, 1], nrm[:, 0]], axis=-1)
+    cell = b.cell_printed.polygon
+    xy = pts[:, None, :] + cell[None, :, 1:2] * nrm[:, None, :] + cell[None, :, 0:1] * tan[:, None, :]
+    bore = outlines.printed_circular_outline(design)
+    return float(np.hypot(xy[..., 0], xy[..., 1]).max() - np.hypot(bore[:, 0], bore[:, 1]).min())
+
+
+def sliding_speeds(design: Design, contacts: Contacts, sign: float = 1.0) -> NDArray:
+    """Sliding speed (mm per radian of the wave generator) of flex on ring at each contact.
+
+    The contact point as a flex material point moves with its tooth along the
+    neutral line (psi = -phi Zc/Zf), the ring point turns with the ring (-phi);
+    the slip is their relative velocity's component along the contact.
+    """
+    b = bodies(design, sim_cam(design))
+    p = design.inputs
+    zf, L, R = b.zf, b.line.perimeter, b.line.R
+    s0 = contacts.tooth * (L / zf) + sign * R * contacts.beta
+    pts, nrm, _ = b.line.frame(s0)
+    tan = np.stack([-nrm[:, 1], nrm[:, 0]], axis=-1)
+    rel = contacts.ring_point - pts
+    u, v = np.einsum("ij,ij->i", rel, tan), np.einsum("ij,ij->i", rel, nrm)
+    ds = 1e-5 * R * p["zc"] / p["zf"]
+    pts2, nrm2, _ = b.line.frame(s0 - ds)
+    tan2 = np.stack([-nrm2[:, 1], nrm2[:, 0]], axis=-1)
+    moved = pts2 + u[:, None] * tan2 + v[:, None] * nrm2
+    v_flex = (moved - contacts.ring_point) / 1e-5
+    q = contacts.ring_point
+    v_ring = -np.stack([-q[:, 1], q[:, 0]], -1)
+    rel_v = v_flex - v_ring
+    n = contacts.ring_normal
+    slip = rel_v - np.einsum("ij,ij->i", rel_v, n)[:, None] * n
+    return np.linalg.norm(slip, axis=1)

@@ -1,0 +1,153 @@
+"""Plane-stress finite elements for the rating: `triangle` meshes, scikit-fem P2 elasticity, scipy solves.
+
+Units: mm, N, MPa (N/mm^2). A model is a 2-D body of out-of-plane thickness
+``thickness`` (the face width); forces are in N on the whole thickness.
+Quadratic (P2) triangles, because the flex rim is one or two elements thick and
+bends: linear triangles lock in bending.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+import triangle as tr
+from numpy.typing import NDArray
+from skfem import Basis, ElementTriP2, ElementVector, MeshTri, asm
+from skfem.models.elasticity import linear_elasticity
+
+
+def mesh_polygons(loops: list[NDArray], holes: list[tuple[float, float]], max_edge_mm: float) -> MeshTri:
+    """Quality triangle mesh (min angle 28 deg) of the region bounded by closed ``loops`` (mm).
+
+    ``holes`` holds one point inside each hole. Boundary edges longer than
+    ``max_edge_mm`` are split so the boundary is resolved like the interior.
+    """
+    vertices, segments, start = [], [], 0
+    for loop in loops:
+        loop = _resample(np.asarray(loop, float), max_edge_mm)
+        n = len(loop)
+        vertices.append(loop)
+        idx = np.arange(n) + start
+        segments.append(np.stack([idx, np.roll(idx, -1)], axis=1))
+        start += n
+    data = {"vertices": np.concatenate(vertices), "segments": np.concatenate(segments)}
+    if holes:
+        data["holes"] = np.asarray(holes, float)
+    area = 0.5 * max_edge_mm ** 2  # an equilateral triangle of that edge is 0.43 edge^2
+    out = tr.triangulate(data, f"pq28a{area:.8f}Q")
+    return MeshTri(out["vertices"].T.copy(), out["triangles"].T.copy())
+
+
+def _resample(loop: NDArray, max_edge: float) -> NDArray:
+    """Split every edge of a closed loop longer than ``max_edge``; drops repeated points."""
+    nxt = np.roll(loop, -1, axis=0)
+    length = np.linalg.norm(nxt - loop, axis=1)
+    keep = length > 1e-9
+    loop, nxt, length = loop[keep], nxt[keep], length[keep]
+    parts = [loop[i] + (nxt[i] - loop[i]) * (np.arange(k) / k)[:, None]
+             for i, k in enumerate(np.maximum(1, np.ceil(length / max_edge).astype(int)))]
+    return np.concatenate(parts)
+
+
+@dataclass(frozen=True)
+class Elastic:
+    """A plane-stress P2 model: mesh, basis and stiffness matrix (N/mm)."""
+
+    mesh: MeshTri
+    E_MPa: float
+    poisson: float
+    thickness_mm: float
+
+    @cached_property
+    def basis(self) -> Basis:
+        return Basis(self.mesh, ElementVector(ElementTriP2()), intorder=4)
+
+    @property
+    def lame(self) -> tuple[float, float]:
+        """Plane-stress Lame constants (lambda*, mu), MPa."""
+        E, nu = self.E_MPa, self.poisson
+        return E * nu / (1.0 - nu ** 2), E / (2.0 * (1.0 + nu))
+
+    @cached_property
+    def K(self) -> sp.csr_matrix:
+        return (self.thickness_mm * asm(linear_elasticity(*self.lame), self.basis)).tocsr()
+
+    @property
+    def ndofs(self) -> int:
+        return self.basis.N
+
+    @cached_property
+    def dof_points(self) -> NDArray:
+        """(N/2, 2) position of each displacement node; dofs 2i, 2i+1 are its x, y."""
+        return self.basis.doflocs[:, ::2].T.copy()
+
+    @cached_property
+    def boundary_nodes(self) -> NDArray:
+        """Indices (into :attr:`dof_points`) of the nodes on the boundary."""
+        dofs = self.basis.get_dofs().flatten()
+        return np.unique(dofs // 2)
+
+    def nodes_near(self, point: NDArray, radius: float, boundary: bool = True) -> NDArray:
+        """Nodes within ``radius`` of ``point`` (at least the nearest one)."""
+        pool = self.boundary_nodes if boundary else np.arange(len(self.dof_points))
+        d = np.linalg.norm(self.dof_points[pool] - point, axis=1)
+        near = pool[d <= radius]
+        return near if near.size else pool[[np.argmin(d)]]
+
+    def stresses(self, u: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+        """Per-element maxima over its quadrature points: von Mises, max principal; and centroids.
+
+        Stress in MPa from displacement u (mm, length :attr:`ndofs`).
+        """
+        lam, mu = self.lame
+        grad = self.basis.interpolate(u).grad  # (2, 2, elements, points)
+        exx, eyy = grad[0, 0], grad[1, 1]
+        exy = 0.5 * (grad[0, 1] + grad[1, 0])
+        tr_e = exx + eyy
+        sxx, syy, sxy = lam * tr_e + 2 * mu * exx, lam * tr_e + 2 * mu * eyy, 2 * mu * exy
+        vm = np.sqrt(sxx ** 2 - sxx * syy + syy ** 2 + 3 * sxy ** 2)
+        centre, radius = 0.5 * (sxx + syy), np.sqrt((0.5 * (sxx - syy)) ** 2 + sxy ** 2)
+        centroids = self.mesh.p[:, self.mesh.t].mean(axis=1).T
+        return vm.max(axis=1), (centre + radius).max(axis=1), centroids
+
+
+def patch_operator(model: Elastic, nodes: NDArray, direction: NDArray) -> sp.csr_matrix:
+    """Row vector spreading a unit force along ``direction`` equally over ``nodes``.
+
+    Its transpose is the load; the same row applied to u gives the patch's mean
+    displacement along ``direction`` (so the pair is energy-consistent and does
+    not depend on the mesh the way a point load does).
+    """
+    w = 1.0 / len(nodes)
+    cols = np.concatenate([2 * nodes, 2 * nodes + 1])
+    vals = np.concatenate([np.full(len(nodes), w * direction[0]), np.full(len(nodes), w * direction[1])])
+    return sp.csr_matrix((vals, (np.zeros_like(cols), cols)), shape=(1, model.ndofs))
+
+
+def normal_penalty(model: Elastic, nodes: NDArray, normals: NDArray, stiffness: float) -> sp.csr_matrix:
+    """Penalty springs holding each node's displacement along its normal (frictionless support)."""
+    n = model.ndofs
+    ix, iy = 2 * nodes, 2 * nodes + 1
+    nx, ny = normals[:, 0], normals[:, 1]
+    rows = np.concatenate([ix, ix, iy, iy])
+    cols = np.concatenate([ix, iy, ix, iy])
+    vals = stiffness * np.concatenate([nx * nx, nx * ny, ny * nx, ny * ny])
+    return sp.csr_matrix((vals, (rows, cols)), shape=(n, n))
+
+
+def fix_dofs(K: sp.spmatrix, dofs: NDArray) -> tuple[spla.SuperLU, NDArray]:
+    """LU of K with ``dofs`` held at zero; returns the factor and the free dofs."""
+    free = np.setdiff1d(np.arange(K.shape[0]), dofs)
+    return spla.splu(K.tocsr()[free][:, free].tocsc()), free
+
+
+def solve_fixed(K: sp.spmatrix, f: NDArray, dofs: NDArray) -> NDArray:
+    """Displacements for loads f with ``dofs`` held at zero (f may be (n,) or (n, m))."""
+    lu, free = fix_dofs(K, dofs)
+    u = np.zeros(f.shape)
+    u[free] = lu.solve(np.ascontiguousarray(f[free]))
+    return u

@@ -1,0 +1,526 @@
+"""`fourarc rate`: the loaded drive, from the band FE (or its reduced form) and the series springs.
+
+Torque path: output flange -> cup (torsion, FE) -> toothed band (FE on the cam)
+-> tooth contacts (unilateral, printed gaps) -> circular-spline teeth (sector FE)
+-> circular spline body (in-plane torsion of an annulus, closed form) -> mount.
+The housing tube carries the output bearing, not the torque: it is not in the
+torsional chain; it is in the radial chain of ratcheting as the ring it holds.
+
+Ratcheting: the loaded teeth's separating force (inward on the flex, outward
+on the ring) per lobe, F, pushes the flex teeth in by
+F (C_ring + C_cam) + the band's local compression + min(F C_band, c_cam)
+(the band may first close the printed cam's radial clearance, bending as a
+ring); the teeth skip when that equals the engagement depth (printed tip overlap
+at the long axis). Ring formulas: :mod:`fourarc.rating.springs`.
+
+Safety factors (:data:`SAFETY`) turn each criterion into a rated (1e7 cycles,
+hot-derated material) and a peak (momentary) torque; the smallest sets it and
+is ``limited_by``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..geometry.design import Design
+from ..params.materials import MATERIALS, Material
+from . import band as band_mod
+from . import springs
+from .contact import Contacts, engagement_depth, first_contacts, sliding_speeds
+from .fe import Elastic, mesh_polygons, normal_penalty, patch_operator
+
+#: Material of the printed circular spline, cam and housing (the README's print table).
+STRUCTURE_MATERIAL = "petg"
+#: Safety factors: rated (repeated, 1e7 cycles) and peak (momentary) per criterion.
+SAFETY: dict[str, dict[str, float]] = {
+    "rated": {"tooth_root": 1.5, "rim_fatigue": 1.5, "ratcheting": 2.0, "buckling": 3.0},
+    "peak": {"tooth_root": 1.2, "rim_static": 1.2, "ratcheting": 1.2, "buckling": 1.5},
+}
+#: Catalogue break torques as fractions of the rated torque (Harmonic Drive's T1, T2 sit near these).
+T1_FRACTION, T2_FRACTION = 0.25, 0.75
+#: Lost motion is measured at +-4 % of the rated torque (catalogue convention).
+LOST_MOTION_FRACTION = 0.04
+#: Friction of a ball bearing wave generator (618xx), instead of ``friction``.
+BALL_BEARING_FRICTION = 0.002
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """Mesh sizes (mm): band FE, tooth sectors, cup and cam."""
+
+    band: float
+    sector: float
+    axisym: float
+
+    def refined(self) -> "Resolution":
+        f = 1.0 / math.sqrt(2.0)
+        return Resolution(self.band * f, self.sector * f, self.axisym * f)
+
+
+FULL = Resolution(band=0.3, sector=0.2, axisym=0.5)
+FAST = Resolution(band=0.0, sector=0.3, axisym=1.0)
+
+
+@dataclass(frozen=True, eq=False)
+class Chain:
+    """Everything a load state needs: contacts, flexibility, compliances (mm/N, N mm/rad)."""
+
+    contacts: Contacts
+    flex: band_mod.Flexibility
+    ring_compliance: float
+    ring_radial: float        # circular spline + housing ring, per lobe load
+    cam_radial: float         # printed cam, per lobe load
+    band_ring_radial: float   # the band bending as a ring into the cam clearance
+    cam_clearance: float
+    body_stiffness: float     # circular-spline body in-plane torsion, N mm/rad
+    engagement: float
+    flex_sector: band_mod.SectorResult
+    ring_sector: band_mod.SectorResult
+    band: band_mod.BandModel | None = None
+
+    @cached_property
+    def flex_radial(self) -> band_mod.Flexibility:
+        """The band's operator plus each lobe's linear radial give (ring, cam): C + c r r^T per lobe."""
+        c = self.contacts
+        r_in = np.maximum(c.radial_in, 0.0)
+        C = self.flex.C.copy()
+        for lobe in (_lobe(c), ~_lobe(c)):
+            v = np.where(lobe, r_in, 0.0)
+            C += (self.ring_radial + self.cam_radial) * np.outer(v, v)
+        f = self.flex
+        return band_mod.Flexibility(a=f.a, C=C, t_theta=f.t_theta, t_lam=f.t_lam, radial=f.radial,
+                                    radial_theta=f.radial_theta)
+
+
+def _lobe(contacts: Contacts) -> NDArray:
+    """Contacts of the lobe at +x (the other lobe is its mirror in the point)."""
+    return contacts.point[:, 0] > 0.0
+
+
+def annulus_torsion_stiffness(inner: float, outer: float, height: float, G_MPa: float) -> float:
+    """In-plane torsion of an annulus, N mm/rad: shear tau = T / (2 pi r^2 h) gives
+    d phi / d r = T / (2 pi G h r^3), so K = 4 pi G h / (1/a^2 - 1/b^2) (Timoshenko & Goodier, sec. 31)."""
+    return 4.0 * math.pi * G_MPa * height / (inner ** -2 - outer ** -2)
+
+
+def rim_green(design: Design, E_MPa: float, cup_stiffness: float, angles: NDArray) -> NDArray:
+    """Tangential compliance (mm/N) between points of the rim at polar ``angles``: the reduced band.
+
+    The rim is a closed curved bar (EA = E band_width rim) on the cup as a
+    tangential foundation k = K_cup / (2 pi R^3) per mm (the cup's torsional
+    stiffness spread round the circumference). -EA u'' + k u = F delta on a loop
+    of length L = 2 pi R has the Green's function
+    u(s) = cosh(b (L/2 - |s|)) / (2 EA b sinh(b L / 2)), b = sqrt(k / EA)
+    (bar on an elastic foundation, Hetenyi, Beams on Elastic Foundation, 1946, ch. II, taken periodic).
+    """
+    R = design.cam.R
+    EA = E_MPa * design.inputs["band_width"] * design.rim_thickness
+    k = cup_stiffness / (2.0 * math.pi * R ** 3)
+    b = math.sqrt(k / EA)
+    L = 2.0 * math.pi * R
+    ds = R * np.abs(np.angle(np.exp(1j * (angles[:, None] - angles[None, :]))))
+    return np.cosh(b * (0.5 * L - ds)) / (2.0 * EA * b * math.sinh(0.5 * b * L))
+
+
+def cam_radial_compliance(design: Design, E_MPa: float, poisson: float, span_rad: float, max_edge_mm: float
+                          ) -> float:
+    """Inward travel per N (mm/N) of the printed cam's long-axis faces under two opposed loads
+    spread over ``span_rad`` each side; the cam is held at its shaft bore (FE, solid plate)."""
+    from ..geometry.cam import cam_outline, polar_radius
+
+    p = design.inputs
+    outline = cam_outline(design.cam, -0.5 * p["wall"] - p["clearance"], segments=720)
+    rs = 0.5 * p["shaft_diameter"] + p["shaft_fit"]
+    a = np.linspace(0.0, 2.0 * math.pi, 96, endpoint=False)
+    hole = rs * np.stack([np.cos(a), -np.sin(a)], -1)
+    model = Elastic(mesh_polygons([outline, hole], [(0.0, 0.0)], max_edge_mm), E_MPa, poisson, p["band_width"])
+    pts = model.dof_points[model.boundary_nodes]
+    r, ang = np.linalg.norm(pts, axis=1), np.arctan2(pts[:, 1], pts[:, 0])
+    held = model.boundary_nodes[r < rs + 1e-6]
+    K = model.K
+    for d in ([1.0, 0.0], [0.0, 1.0]):
+        K = K + normal_penalty(model, held, np.tile(d, (len(held), 1)), 1e3 * E_MPa * p["band_width"])
+    f = np.zeros(model.ndofs)
+    r_long = float(polar_radius(design.cam, 0.0))
+    rows = []
+    for centre in (0.0, math.pi):
+        near = np.abs(np.angle(np.exp(1j * (ang - centre)))) <= span_rad
+        near &= r > 0.5 * r_long
+        nodes = model.boundary_nodes[near]
+        direction = -np.array([math.cos(centre), math.sin(centre)])
+        row = patch_operator(model, nodes, direction)
+        f += row.T.toarray()[:, 0]
+        rows.append(row)
+    import scipy.sparse.linalg as spla
+
+    u = spla.splu(K.tocsc()).solve(f)
+    return float(np.mean([(row @ u)[0] for row in rows]))
+
+
+def build_chain(design: Design, res: Resolution, full: bool) -> Chain:
+    """Contacts, the band's flexibility (full FE or reduced) and every series compliance."""
+    p = design.inputs
+    flex_mat, ring_mat = MATERIALS[p["material"]], MATERIALS[STRUCTURE_MATERIAL]
+    contacts = first_contacts(design, 1.0)
+    R, wall = design.cam.R, p["wall"]
+    cup_length = p["cup_length"] if p["cup_length"] is not None else 0.8 * p["df"]
+    clamp = _clamp_radius(design)
+    K_cup = springs.cup_torsion_stiffness(R, wall, cup_length, p["diaphragm"], p["band_width"], clamp,
+                                          p["centre_hole"], flex_mat.G_MPa, res.axisym)
+    first = int(np.argmin(contacts.beta))
+    fs = band_mod.flex_sector(design, flex_mat.E_MPa, flex_mat.poisson, contacts.point[first],
+                              contacts.normal[first], res.sector)
+    rs = band_mod.ring_sector(design, ring_mat.E_MPa, ring_mat.poisson, contacts.ring_point[first],
+                              contacts.ring_normal[first], res.sector)
+    band = None
+    if full:
+        band = band_mod.band_model(design, flex_mat.E_MPa, flex_mat.poisson, K_cup, res.band)
+        flex = band_mod.band_flexibility(band, contacts, band_mod.patch_radius(design))
+    else:
+        m = contacts.moment_arm
+        n = len(m)
+        G = rim_green(design, flex_mat.E_MPa, K_cup, np.arctan2(contacts.point[:, 1], contacts.point[:, 0]))
+        coupling = np.outer(m, m) / design.cam.R ** 2 * G
+        flex = band_mod.Flexibility(a=-m, C=np.eye(n) / fs.stiffness + coupling, t_theta=0.0,
+                                    t_lam=m.copy(), radial=np.eye(n) * fs.radial_compliance,
+                                    radial_theta=np.zeros(n))
+    bore_root = design.circular_space.high_radius + p["clearance"]
+    ring_height = p["head_clearance"] + p["band_width"]
+    ring_radius = bore_root + 0.5 * p["housing_wall"]
+    ring_radial = springs.ring_radial_compliance(ring_radius, p["housing_wall"], ring_height, ring_mat.E_MPa)
+    band_ring = springs.ring_radial_compliance(R, design.rim_thickness, p["band_width"], flex_mat.E_MPa)
+    span = 0.5 * float(np.ptp(np.arctan2(contacts.point[_lobe(contacts), 1], contacts.point[_lobe(contacts), 0])))
+    # the cam is far stiffer than the ring it pushes against: a coarse mesh is enough
+    cam_radial = cam_radial_compliance(design, ring_mat.E_MPa, ring_mat.poisson, max(span, 0.05),
+                                       max(res.axisym * 3.0, p["df"] / 40.0))
+    bolt_radius = bore_root + 0.5 * p["housing_wall"]
+    body = annulus_torsion_stiffness(bore_root, bolt_radius, ring_height, ring_mat.G_MPa)
+    return Chain(contacts=contacts, flex=flex, ring_compliance=1.0 / rs.stiffness, ring_radial=ring_radial,
+                 cam_radial=cam_radial, band_ring_radial=band_ring,
+                 cam_clearance=p["clearance"] if p["bearing"] == "printed" else 0.0, body_stiffness=body,
+                 engagement=engagement_depth(design), flex_sector=fs, ring_sector=rs, band=band)
+
+
+def _clamp_radius(design: Design) -> float:
+    """Radius out to which the output flange holds the diaphragm (its bolt circle plus a bolt head), mm."""
+    p = design.inputs
+    if p["output_bolt_circle"] is not None:
+        circle = p["output_bolt_circle"]
+    else:
+        circle = 0.5 * (p["centre_hole"] + p["df"] - p["wall"])
+    return 0.5 * circle + 0.5 * p["output_bolt_hole"] + 1.5
+
+
+def state(chain: Chain, theta: float) -> band_mod.LoadState:
+    """Load state at output rotation theta (rad), with the lobes' radial give.
+
+    The separating force of each lobe pushes its flex teeth in (ring and cam
+    compliance: linear, in the contact operator) and first lets the band close
+    the cam's radial clearance (bending as a ring: min(F C_band, c)); both open
+    every contact of that lobe by the travel times its normal's radial part.
+    """
+    c = chain.contacts
+    lobes = [_lobe(c), ~_lobe(c)]
+    r_in = np.maximum(c.radial_in, 0.0)
+    flex = chain.flex_radial
+    offset = np.zeros(len(c.tooth))
+    s = band_mod.solve_contacts(flex, c.gap_mm, chain.ring_compliance, theta)
+    for _ in range(12):
+        new = np.zeros(len(c.tooth))
+        for lobe in lobes:
+            force = float(np.sum(s.forces[lobe] * r_in[lobe]))
+            new[lobe] = min(force * chain.band_ring_radial, chain.cam_clearance) * r_in[lobe]
+        if np.allclose(new, offset, atol=1e-7):
+            break
+        offset = 0.5 * (offset + new)
+        s = band_mod.solve_contacts(flex, c.gap_mm + offset, chain.ring_compliance, theta)
+    return s
+
+
+@dataclass(frozen=True)
+class Table:
+    """Load states on a grid of output rotations from the first contact past ratcheting."""
+
+    theta: NDArray
+    torque: NDArray
+    states: tuple[band_mod.LoadState, ...]
+
+    def theta_at(self, torque: float) -> float:
+        """Output rotation (rad) carrying ``torque`` (N mm): linear between grid states."""
+        return float(np.interp(torque, self.torque, self.theta))
+
+    def reached(self, metric: NDArray, limit: float) -> float:
+        """Smallest torque (N mm) at which ``metric`` (one value per state) reaches ``limit``; inf if never."""
+        hit = np.flatnonzero(metric >= limit)
+        if not hit.size:
+            return math.inf
+        i = int(hit[0])
+        if i == 0:
+            return 0.0
+        f = (limit - metric[i - 1]) / (metric[i] - metric[i - 1])
+        return float(self.torque[i - 1] + f * (self.torque[i] - self.torque[i - 1]))
+
+
+def load_table(chain: Chain, points: int = 121) -> Table:
+    """States from the first contact to 1.3 x the rotation at which the teeth would skip."""
+    lo = float(chain.contacts.beta.min())
+    step = max(lo, 1e-3) * 0.25
+    hi = lo + step
+    while separation(chain, state(chain, hi)) < chain.engagement and hi < 1.0:
+        hi = lo + 2.0 * (hi - lo)
+    theta = np.concatenate([[0.0], np.linspace(lo, lo + 1.3 * (hi - lo), points)])
+    states = tuple(state(chain, t) for t in theta)
+    torque = np.maximum.accumulate(np.array([st.torque for st in states]))
+    return Table(theta=theta, torque=torque, states=states)
+
+
+def separation(chain: Chain, s: band_mod.LoadState) -> float:
+    """Radial travel (mm) pushing the loaded flex teeth out of the ring at a load state."""
+    lobe = _lobe(chain.contacts)
+    force = float(np.sum(s.forces[lobe] * np.maximum(chain.contacts.radial_in[lobe], 0.0)))
+    local = float(np.max(np.where(s.forces > 0.0, s.radial_mm, 0.0))) if s.forces.size else 0.0
+    loosen = min(force * chain.band_ring_radial, chain.cam_clearance)
+    return force * (chain.ring_radial + chain.cam_radial) + max(local, 0.0) + loosen
+
+
+def separating_force(chain: Chain, s: band_mod.LoadState) -> float:
+    lobe = _lobe(chain.contacts)
+    return float(np.sum(s.forces[lobe] * np.maximum(chain.contacts.radial_in[lobe], 0.0)))
+
+
+@dataclass(frozen=True)
+class Rating:
+    """The rating's figures (see :func:`summary`); torques in N mm inside, N m in the summary."""
+
+    chain: Chain
+    criteria_rated: dict[str, float]
+    criteria_peak: dict[str, float]
+    rated: float
+    peak: float
+    limited_by: str
+    peak_limited_by: str
+    values: dict[str, Any] = field(default_factory=dict)
+
+
+def rim_deformation_stress(design: Design, mat: Material) -> tuple[float, float]:
+    """Rim bending stress from the cam (amplitude, mean), MPa: E times the strains
+    (t/2)|1/R_arc - 1/R| of arcs AB and BC (curved beam), alternating as the wave passes."""
+    r = design.results()
+    a, b = r["strain_arc_AB"], r["strain_arc_BC"]
+    return mat.E_MPa * 0.5 * (a + b), mat.E_MPa * 0.5 * abs(a - b)
+
+
+def rate(design: Design, fast: bool = False, convergence: bool = True) -> dict[str, Any]:
+    """The ``fourarc rate --json`` object for a design (``fast``: the reduced band)."""
+    return rate_with_model(design, fast, convergence)[0]
+
+
+def rate_with_model(design: Design, fast: bool = False, convergence: bool = True) -> tuple[dict[str, Any], Rating]:
+    """The JSON object and the :class:`Rating` behind it (for pictures)."""
+    res = FAST if fast else FULL
+    rating = _rate(design, res, full=not fast)
+    out = summary(design, rating)
+    if not fast:
+        out["reduced_check"] = reduced_check(design, rating)
+    if convergence:
+        finer = _rate(design, res.refined(), full=not fast)
+        out["mesh_convergence"] = {
+            "K1": _rel(finer.values["K1"], rating.values["K1"]),
+            "ratcheting_torque": _rel(finer.values["ratcheting"], rating.values["ratcheting"]),
+        }
+    return out, rating
+
+
+@dataclass(frozen=True)
+class StressField:
+    """Von Mises stress (MPa) per triangle at rated torque, for a picture: nodes (n, 2) mm, triangles (m, 3)."""
+
+    nodes: NDArray
+    triangles: NDArray
+    von_mises: NDArray
+    what: str
+
+
+def stress_field(rating: Rating) -> StressField:
+    """The band FE's stress at rated torque (full model), or the loaded flex sector per its largest force."""
+    chain, s = rating.chain, rating.values["state"]
+    if chain.band is not None and chain.flex.basis_lam is not None:
+        u = chain.flex.basis_theta * s.theta + chain.flex.basis_lam @ s.forces
+        model, what = chain.band.model, "band FE at rated torque (load only)"
+    else:
+        model = chain.flex_sector.model
+        u = chain.flex_sector.displacement * (float(s.forces.max()) if s.forces.size else 0.0)
+        what = "flex tooth sector at the largest tooth force"
+    vm, _, _ = model.stresses(u)
+    return StressField(nodes=model.mesh.p.T.copy(), triangles=model.mesh.t.T.copy(), von_mises=vm, what=what)
+
+
+def reduced_check(design: Design, full: Rating) -> dict[str, float | None]:
+    """The reduced band (sector tooth stiffness + curved-bar rim) against the full band FE, on the
+    same torques: secant stiffness to T1 and T2, the ratcheting torque, the largest tooth force at T2."""
+    chain = build_chain(design, FAST, full=False)
+    table = load_table(chain)
+    ft = load_table(full.chain)
+    T1, T2 = full.values["T1"], full.values["T2"]
+    out: dict[str, float | None] = {}
+    for name, T in (("K_T1", T1), ("K_T2", T2)):
+        red, ful = T / twist(chain, table, T), T / twist(full.chain, ft, T)
+        out[f"{name}_full_Nm_per_rad"], out[f"{name}_reduced_Nm_per_rad"] = ful / 1000.0, red / 1000.0
+        out[f"{name}_rel"] = _rel(red, ful)
+    sep = np.array([separation(chain, st) for st in table.states])
+    out["ratcheting_rel"] = _rel(table.reached(sep, chain.engagement), full.values["ratcheting"])
+    f_red = float(state(chain, table.theta_at(T2)).forces.max())
+    f_full = float(state(full.chain, ft.theta_at(T2)).forces.max())
+    out["max_tooth_force_T2_rel"] = _rel(f_red, f_full)
+    return out
+
+
+def _rel(a: float, b: float) -> float | None:
+    if not (math.isfinite(a) and math.isfinite(b)) or b == 0:
+        return None
+    return round(abs(a - b) / abs(b), 5)
+
+
+def _rate(design: Design, res: Resolution, full: bool) -> Rating:
+    p = design.inputs
+    chain = build_chain(design, res, full)
+    flex_mat, ring_mat = MATERIALS[p["material"]], MATERIALS[STRUCTURE_MATERIAL]
+    hot_f, hot_r = flex_mat.hot_derating, ring_mat.hot_derating
+    fs, rs = chain.flex_sector, chain.ring_sector
+    sig_a0, sig_m0 = rim_deformation_stress(design, flex_mat)
+    table = load_table(chain)
+    fmax = np.array([float(st.forces.max()) if st.forces.size else 0.0 for st in table.states])
+    sep = np.array([separation(chain, st) for st in table.states])
+    ratchet = table.reached(sep, chain.engagement)
+
+    def goodman(force: NDArray | float) -> NDArray | float:
+        sig_t = np.asarray(force) * fs.rim_stress_per_N
+        sa, sm = sig_a0 + 0.5 * sig_t, sig_m0 + 0.5 * sig_t
+        return 1.0 / (sa / (flex_mat.fatigue_1e7_MPa * hot_f) + sm / (flex_mat.ultimate_MPa * hot_f))
+
+    cup_length = p["cup_length"] if p["cup_length"] is not None else 0.8 * p["df"]
+    buckle = springs.torsional_buckling_torque(design.cam.R, p["wall"], cup_length, flex_mat.E_MPa * hot_f,
+                                               flex_mat.poisson)
+    sf_r, sf_p = SAFETY["rated"], SAFETY["peak"]
+    rated = {
+        "flex_tooth_root": table.reached(fmax * fs.root_stress_per_N,
+                                         flex_mat.fatigue_1e7_MPa * hot_f / sf_r["tooth_root"]),
+        "circular_tooth_root": table.reached(fmax * rs.root_stress_per_N,
+                                             ring_mat.fatigue_1e7_MPa * hot_r / sf_r["tooth_root"]),
+        "rim_fatigue": table.reached(-goodman(fmax), -sf_r["rim_fatigue"]),
+        "ratcheting": ratchet / sf_r["ratcheting"],
+        "buckling": buckle / sf_r["buckling"],
+    }
+    peak = {
+        "flex_tooth_root": table.reached(fmax * fs.root_stress_per_N,
+                                         flex_mat.yield_MPa * hot_f / sf_p["tooth_root"]),
+        "circular_tooth_root": table.reached(fmax * rs.root_stress_per_N,
+                                             ring_mat.yield_MPa * hot_r / sf_p["tooth_root"]),
+        "rim_static": table.reached(sig_a0 + sig_m0 + fmax * fs.rim_stress_per_N,
+                                    flex_mat.yield_MPa * hot_f / sf_p["rim_static"]),
+        "ratcheting": ratchet / sf_p["ratcheting"],
+        "buckling": buckle / sf_p["buckling"],
+    }
+    rated_by = min(rated, key=lambda k: rated[k])
+    peak_by = min(peak, key=lambda k: peak[k])
+    t_rated, t_peak = rated[rated_by], max(peak[peak_by], rated[rated_by])
+    values = _figures(design, chain, table, t_rated, t_peak, goodman, sig_a0, sig_m0)
+    return Rating(chain=chain, criteria_rated=rated, criteria_peak=peak, rated=t_rated, peak=t_peak,
+                  limited_by=rated_by, peak_limited_by=peak_by,
+                  values={**values, "ratcheting": ratchet, "buckling": buckle})
+
+
+def twist(chain: Chain, table: Table, torque: float) -> float:
+    """Elastic output twist (rad) from the first tooth contact: band rotation past it plus the ring body."""
+    return table.theta_at(torque) - float(chain.contacts.beta.min()) + torque / chain.body_stiffness
+
+
+def _figures(design: Design, chain: Chain, table: Table, t_rated: float, t_peak: float, goodman: Any,
+             sig_a0: float, sig_m0: float) -> dict[str, Any]:
+    p = design.inputs
+    t_ref = t_rated if t_rated > 0 else t_peak
+    T1, T2 = T1_FRACTION * t_ref, T2_FRACTION * t_ref
+    t_top = max(t_peak, 1.05 * T2)
+    phi1, phi2, phi3 = twist(chain, table, T1), twist(chain, table, T2), twist(chain, table, t_top)
+    K1, K2, K3 = T1 / phi1, (T2 - T1) / (phi2 - phi1), (t_top - T2) / (phi3 - phi2)
+    curve = [[round(t / 1000.0, 6), round(math.degrees(twist(chain, table, t)) * 60.0, 5) if t > 0 else 0.0]
+             for t in np.linspace(0.0, t_top, 21)]
+    back_cw = first_contacts(design, -1.0).backlash_rad
+    backlash = chain.contacts.backlash_rad + back_cw
+    lost = backlash + 2.0 * twist(chain, table, LOST_MOTION_FRACTION * t_ref)
+    s_r = state(chain, table.theta_at(t_ref))
+
+    def fmax(st: band_mod.LoadState) -> float:
+        return float(st.forces.max()) if st.forces.size else 0.0
+
+    loaded = s_r.forces > 1e-6 * max(fmax(s_r), 1e-12)
+    sig_t = fmax(s_r) * chain.flex_sector.rim_stress_per_N
+    # friction: cam (preload of the band spread by delta, plus the separating force) and teeth
+    mu = p["friction"] if p["bearing"] == "printed" else BALL_BEARING_FRICTION
+    preload = design.delta / (2.0 * springs.RING_ALONG * design.cam.R ** 3 / (
+        MATERIALS[p["material"]].E_MPa * p["band_width"] * design.rim_thickness ** 3 / 12.0))
+    r_long = design.cam.long_radius
+    drag = 2.0 * mu * preload * r_long
+    slip = sliding_speeds(design, chain.contacts)
+    ratio = design.results()["ratio"]
+    cam_loss = 2.0 * mu * (preload + separating_force(chain, s_r)) * r_long
+    tooth_loss = p["friction"] * float(np.sum(s_r.forces * slip))
+    out_power = t_ref / ratio
+    efficiency = out_power / (out_power + cam_loss + tooth_loss) if t_ref > 0 else 0.0
+    return {
+        "K1": K1, "K2": K2, "K3": K3, "T1": T1, "T2": T2, "curve": curve,
+        "backlash_rad": backlash, "lost_motion_rad": lost, "teeth_loaded": int(loaded.sum()),
+        "max_tooth_force": fmax(s_r), "root_flex": fmax(s_r) * chain.flex_sector.root_stress_per_N,
+        "root_circular": fmax(s_r) * chain.ring_sector.root_stress_per_N,
+        "rim_deformation": sig_a0 + sig_m0, "rim_torque": sig_t, "fatigue_safety": float(goodman(fmax(s_r))),
+        "drag": drag, "efficiency": efficiency, "state": s_r, "preload": preload,
+    }
+
+
+def summary(design: Design, rating: Rating) -> dict[str, Any]:
+    """The JSON object (torques N m, stiffness N m/rad, angles arcmin, stresses MPa, forces N)."""
+    v = rating.values
+    arcmin = 60.0 * 180.0 / math.pi
+
+    def nm(x: float) -> float | None:
+        return round(x / 1000.0, 5) if math.isfinite(x) else None
+
+    chain = rating.chain
+    return {
+        "model": "full" if chain.band is not None else "fast",
+        "torque_twist": v["curve"],
+        "stiffness_Nm_per_rad": {"K1": round(v["K1"] / 1000.0, 3), "K2": round(v["K2"] / 1000.0, 3),
+                                 "K3": round(v["K3"] / 1000.0, 3), "T1_Nm": nm(v["T1"]), "T2_Nm": nm(v["T2"])},
+        "backlash_arcmin": round(v["backlash_rad"] * arcmin, 4),
+        "lost_motion_arcmin": round(v["lost_motion_rad"] * arcmin, 4),
+        "teeth_loaded": v["teeth_loaded"],
+        "max_tooth_force_N": round(v["max_tooth_force"], 3),
+        "tooth_root_stress_MPa": {"flex": round(v["root_flex"], 3), "circular": round(v["root_circular"], 3)},
+        "rim_stress_MPa": {"from_deformation": round(v["rim_deformation"], 3),
+                           "from_torque": round(v["rim_torque"], 3)},
+        "fatigue_safety": round(v["fatigue_safety"], 3),
+        "ratcheting_torque_Nm": nm(v["ratcheting"]),
+        "buckling_torque_Nm": nm(v["buckling"]),
+        "rated_torque_Nm": nm(rating.rated),
+        "peak_torque_Nm": nm(rating.peak),
+        "limited_by": rating.limited_by,
+        "peak_limited_by": rating.peak_limited_by,
+        "criteria_Nm": {"rated": {k: nm(x) for k, x in rating.criteria_rated.items()},
+                        "peak": {k: nm(x) for k, x in rating.criteria_peak.items()}},
+        "safety_factors": SAFETY,
+        "drag_torque_Nm": round(v["drag"] / 1000.0, 5),
+        "efficiency": round(v["efficiency"], 4),
+        "engagement_depth_mm": round(chain.engagement, 5),
+        "compliances": {"ring_radial_mm_per_N": chain.ring_radial, "cam_radial_mm_per_N": chain.cam_radial,
+                        "band_ring_radial_mm_per_N": chain.band_ring_radial,
+                        "cam_clearance_mm": chain.cam_clearance,
+                        "circular_body_Nm_per_rad": round(chain.body_stiffness / 1000.0, 3),
+                        "flex_tooth_N_per_mm": round(chain.flex_sector.stiffness, 3),
+                        "circular_tooth_N_per_mm": round(1.0 / chain.ring_compliance, 3)},
+    }
