@@ -71,7 +71,7 @@ def main() -> int:
     start = time.perf_counter()
     subprocess.run(["make", "-s", "print"], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
     print(f"\nmake print (default design, set-up already done): {time.perf_counter() - start:.2f} s wall")
-    for extra in ("bench_sim.py", "bench_native.py"):
+    for extra in ("bench_sim.py", "bench_native.py", "bench_rate.py"):
         path = Path(__file__).with_name(extra)
         if path.exists():
             print(f"\n== {extra}", flush=True)

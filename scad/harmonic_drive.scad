@@ -55,7 +55,7 @@ h = 1.5; // [0:0.05:20]
 wall = 1; // [0.3:0.05:10]
 // print clearance of fits and tooth flanks [mm]
 clearance = 0.15; // [0:0.01:1]
-// flex-spline material, for the bending-strain check
+// flex-spline material (bending-strain check, `fourarc rate`; params/materials.py)
 material = "petg"; // [petg, pla, nylon, tpu]
 // free text shown in file headers
 title = ""; // 80

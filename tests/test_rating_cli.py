@@ -1,0 +1,70 @@
+"""`fourarc rate` and its hooks from the command line: JSON keys, --plot, design --json, build's
+target_torque warning, and cam_shape = sinusoid refused for parts."""
+
+import json
+
+import pytest
+from PIL import Image
+
+from fourarc.cli import main
+
+KEYS = {"torque_twist", "stiffness_Nm_per_rad", "lost_motion_arcmin", "teeth_loaded", "max_tooth_force_N",
+        "tooth_root_stress_MPa", "rim_stress_MPa", "fatigue_safety", "ratcheting_torque_Nm", "buckling_torque_Nm",
+        "rated_torque_Nm", "peak_torque_Nm", "limited_by", "drag_torque_Nm", "efficiency"}
+
+
+@pytest.fixture(scope="module")
+def fast_json():
+    import contextlib
+    import io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert main(["rate", "--fast", "--json"]) == 0
+    return json.loads(buf.getvalue())
+
+
+def test_rate_json_has_the_issue_keys(fast_json):
+    assert KEYS <= set(fast_json)
+    assert set(fast_json["stiffness_Nm_per_rad"]) == {"K1", "K2", "K3", "T1_Nm", "T2_Nm"}
+    assert set(fast_json["tooth_root_stress_MPa"]) == {"flex", "circular"}
+    assert set(fast_json["rim_stress_MPa"]) == {"from_deformation", "from_torque"}
+    assert fast_json["torque_twist"][-1][0] >= fast_json["peak_torque_Nm"] * 0.999
+    assert fast_json["model"] == "fast" and "mesh_convergence" not in fast_json
+
+
+def test_design_json_carries_the_fast_rating(fast_json, capsys):
+    assert main(["design", "--json"]) == 0
+    results = json.loads(capsys.readouterr().out)["results"]
+    assert results["rated_torque_Nm"] == fast_json["rated_torque_Nm"]
+    assert results["limited_by"] == fast_json["limited_by"]
+
+
+def test_plot_writes_a_picture(tmp_path, capsys):
+    out = tmp_path / "rate.png"
+    assert main(["rate", "--fast", "--plot", str(out)]) == 0
+    assert "rated torque" in capsys.readouterr().out
+    with Image.open(out) as img:
+        assert img.size[0] > 1000
+
+
+def test_bad_plot_name_exits_2(capsys):
+    assert main(["rate", "--fast", "--plot", "x.gif"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "plot" in err
+
+
+def test_build_warns_below_target_torque(tmp_path, fast_json, capsys):
+    rated = fast_json["rated_torque_Nm"]
+    assert main(["build", "--out", str(tmp_path / "hi"), "--target-torque", f"{2 * rated:.3f}"]) == 0
+    err = capsys.readouterr().err
+    assert "target_torque: rated torque" in err and "below the target" in err
+    assert main(["build", "--out", str(tmp_path / "lo"), "--target-torque", f"{0.5 * rated:.3f}"]) == 0
+    assert "target_torque" not in capsys.readouterr().err
+
+
+def test_parts_refuse_the_sinusoid_cam(tmp_path, capsys):
+    assert main(["build", "--out", str(tmp_path / "s"), "--cam-shape", "sinusoid"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "cam_shape" in err
+    assert not (tmp_path / "s").exists()

@@ -1,0 +1,109 @@
+"""The loaded-drive model: continuity with the simulation, the reduced band against the full FE,
+mesh convergence, and the trends the physics requires."""
+
+import math
+import os
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+from fourarc.geometry.design import Design
+from fourarc.params.config import resolve
+from fourarc.params.materials import MATERIALS
+from fourarc.params.schema import validate
+from fourarc.rating import band as band_mod
+from fourarc.rating.contact import first_contacts
+from fourarc.rating.model import rate
+from fourarc.sim import simulate
+
+
+@pytest.fixture(scope="module")
+def default_full():
+    """The default design's full rating with one mesh refinement (about 20 s)."""
+    return rate(Design(validate({})), fast=False, convergence=True)
+
+
+def _fast(**values):
+    return rate(Design(validate(values)), fast=True, convergence=False)
+
+
+@pytest.mark.parametrize("config", [None, "examples/reference/hdp30_like.toml"])
+def test_backlash_at_zero_load_is_the_simulations(config):
+    design = Design(resolve(str(ROOT / config) if config else None, {}))
+    cam = "sinusoid" if design.inputs["cam_shape"] == "sinusoid" else "fourarc"
+    sim = simulate(design, steps=1, cam=cam)
+    ccw, cw = first_contacts(design, 1.0), first_contacts(design, -1.0)
+    assert math.degrees(ccw.backlash_rad) * 60 == pytest.approx(sim.backlash_ccw_arcmin[0], abs=2e-3)
+    assert math.degrees(cw.backlash_rad) * 60 == pytest.approx(sim.backlash_cw_arcmin[0], abs=2e-3)
+
+
+def test_rating_reports_the_simulated_backlash_and_a_continuous_curve(default_full):
+    sim = simulate(Design(validate({})), steps=1)
+    total = float(sim.backlash_ccw_arcmin[0] + sim.backlash_cw_arcmin[0])
+    assert default_full["backlash_arcmin"] == pytest.approx(total, abs=4e-3)
+    curve = np.array(default_full["torque_twist"])
+    assert curve[0].tolist() == [0.0, 0.0]
+    assert np.all(np.diff(curve[:, 0]) > 0) and np.all(np.diff(curve[:, 1]) > 0)
+    assert default_full["lost_motion_arcmin"] > default_full["backlash_arcmin"]
+
+
+def test_reduced_band_agrees_with_the_full_fe(default_full):
+    check = default_full["reduced_check"]
+    assert check["K_T1_rel"] < 0.10 and check["K_T2_rel"] < 0.10
+    assert check["ratcheting_rel"] < 0.10
+
+
+def test_mesh_convergence_under_three_percent(default_full):
+    conv = default_full["mesh_convergence"]
+    assert conv["K1"] is not None and conv["K1"] < 0.03
+    assert conv["ratcheting_torque"] is not None and conv["ratcheting_torque"] < 0.03
+
+
+def test_rated_torque_is_the_smallest_criterion(default_full):
+    rated = {k: v for k, v in default_full["criteria_Nm"]["rated"].items() if v is not None}
+    assert default_full["rated_torque_Nm"] == pytest.approx(min(rated.values()), rel=1e-9)
+    assert default_full["limited_by"] == min(rated, key=rated.get)
+    assert 0 < default_full["rated_torque_Nm"] <= default_full["peak_torque_Nm"]
+    assert default_full["ratcheting_torque_Nm"] > default_full["peak_torque_Nm"]
+    assert 0 < default_full["efficiency"] < 1 and default_full["drag_torque_Nm"] > 0
+    assert default_full["teeth_loaded"] >= 2 and default_full["max_tooth_force_N"] > 0
+
+
+def test_stiffer_material_stiffer_drive():
+    """PLA > PETG > nylon in E; at the same torques (K3 spans the loaded range) the drive follows."""
+    k3 = {m: _fast(material=m)["stiffness_Nm_per_rad"]["K3"] for m in ("pla", "petg", "nylon")}
+    assert MATERIALS["pla"].E_MPa > MATERIALS["petg"].E_MPa > MATERIALS["nylon"].E_MPa
+    assert k3["pla"] > k3["petg"] > k3["nylon"]
+
+
+def test_ratcheting_rises_with_lambda_and_a_thicker_rim():
+    by_lambda = [_fast(**{"lambda": lam})["ratcheting_torque_Nm"] for lam in (0.995, 1.0, 1.005)]
+    assert by_lambda[0] < by_lambda[1] < by_lambda[2]
+    by_wall = [_fast(wall=w)["ratcheting_torque_Nm"] for w in (0.8, 1.0, 1.2)]
+    assert by_wall[0] < by_wall[1] < by_wall[2]
+
+
+def test_root_stress_falls_with_a_larger_root_fillet():
+    """No root-fillet parameter exists on this branch: the fillet goes straight to the tooth FE."""
+    design = Design(validate({}))
+    c = first_contacts(design, 1.0)
+    i = int(np.argmin(c.beta))
+    petg = MATERIALS["petg"]
+    stress = [band_mod.flex_sector(design, petg.E_MPa, petg.poisson, c.point[i], c.normal[i], 0.2,
+                                   fillet_mm=f).root_stress_per_N for f in (0.0, 0.2, 0.4)]
+    assert stress[0] > stress[1] > stress[2]
+
+
+def test_sinusoid_cam_rates_on_the_sinusoid():
+    four = _fast()
+    sinus = _fast(cam_shape="sinusoid")
+    assert sinus["backlash_arcmin"] != pytest.approx(four["backlash_arcmin"], rel=1e-3)
+
+
+@pytest.mark.skipif(not os.environ.get("FOURARC_SLOW"), reason="full FE of every example: FOURARC_SLOW=1")
+@pytest.mark.parametrize("config", sorted(p.name for p in (ROOT / "examples").glob("*.toml")))
+def test_every_example_converges(config):
+    out = rate(Design(resolve(str(ROOT / "examples" / config), {})), fast=False, convergence=True)
+    assert out["mesh_convergence"]["K1"] < 0.03
+    assert out["reduced_check"]["K_T2_rel"] < 0.10
