@@ -82,6 +82,7 @@ class Chain:
     engagement: float
     flex_sector: band_mod.SectorResult
     ring_sector: band_mod.SectorResult
+    cup_stiffness: float      # cup torsion (wall + diaphragm), N mm/rad
     band: band_mod.BandModel | None = None
 
     @cached_property
@@ -204,7 +205,8 @@ def build_chain(design: Design, res: Resolution, full: bool) -> Chain:
     return Chain(contacts=contacts, flex=flex, ring_compliance=1.0 / rs.stiffness, ring_radial=ring_radial,
                  cam_radial=cam_radial, band_ring_radial=band_ring,
                  cam_clearance=p["clearance"] if p["bearing"] == "printed" else 0.0, body_stiffness=body,
-                 engagement=engagement_depth(design), flex_sector=fs, ring_sector=rs, band=band)
+                 engagement=engagement_depth(design), flex_sector=fs, ring_sector=rs,
+                 cup_stiffness=K_cup, band=band)
 
 
 def _clamp_radius(design: Design) -> float:
@@ -521,6 +523,7 @@ def summary(design: Design, rating: Rating) -> dict[str, Any]:
                         "band_ring_radial_mm_per_N": chain.band_ring_radial,
                         "cam_clearance_mm": chain.cam_clearance,
                         "circular_body_Nm_per_rad": round(chain.body_stiffness / 1000.0, 3),
+                        "cup_torsion_Nm_per_rad": round(chain.cup_stiffness / 1000.0, 3),
                         "flex_tooth_N_per_mm": round(chain.flex_sector.stiffness, 3),
                         "circular_tooth_N_per_mm": round(1.0 / chain.ring_compliance, 3)},
     }
