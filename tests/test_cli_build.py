@@ -27,7 +27,10 @@ def test_build_writes_every_part_and_design_json(tmp_path, capsys):
     assert names == {f"{p}.scad" for p in PARTS} | {"assembly.scad", "design.json"}
     capsys.readouterr()
     assert main(["design", "--json"]) == 0
-    assert json.loads((out / "design.json").read_text()) == json.loads(capsys.readouterr().out)
+    shown = json.loads(capsys.readouterr().out)
+    # design --json adds the --fast rating (fourarc rate); design.json leaves it out (builds stay quick)
+    assert all(shown["results"].pop(k) is not None for k in ("rated_torque_Nm", "limited_by"))
+    assert json.loads((out / "design.json").read_text()) == shown
     header = (out / "flex_spline.scad").read_text().splitlines()[:4]
     assert header[0].startswith("// fourarc 0.1.0: flex spline")
     assert "zc=82 zf=80" in header[2] and "ratio 40:1" in header[3]

@@ -68,3 +68,23 @@ def test_parts_refuse_the_sinusoid_cam(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "cam_shape" in err
     assert not (tmp_path / "s").exists()
+
+
+@pytest.mark.parametrize("args, name", [
+    (["--config", "examples/reference/paper_table1_guide.toml"], "h"),   # root inside the wall
+    (["--clearance", "1"], "tooth"),                                     # no tooth within reach
+])
+def test_designs_that_cannot_be_rated_exit_2(args, name, capsys):
+    from conftest import ROOT
+
+    args = [str(ROOT / a) if a.endswith(".toml") else a for a in args]
+    assert main(["rate", "--fast", *args]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"fourarc: error: {name}:")
+
+
+def test_design_json_reports_an_unratable_design_without_failing(capsys):
+    assert main(["design", "--zc", "74", "--zf", "72", "--lambda", "0.99", "--df", "100", "--h", "1", "--json"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert obj["results"]["rated_torque_Nm"] is None and obj["results"]["limited_by"] is None
+    assert any(w.startswith("rate: h:") for w in obj["warnings"])

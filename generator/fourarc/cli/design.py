@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..params.schema import ParamError
 from . import add_design_options, inputs_from
 
 
@@ -40,7 +41,11 @@ def run(args: argparse.Namespace) -> int:
 
         obj = design_object(design)
         obj["warnings"].extend(check.warnings)
-        rating = rate(design, fast=True, convergence=False)  # `fourarc rate --fast`
+        try:  # `fourarc rate --fast`; a design that cannot carry load is reported, not refused
+            rating = rate(design, fast=True, convergence=False)
+        except ParamError as err:
+            rating = {"rated_torque_Nm": None, "limited_by": None}
+            obj["warnings"].append(f"rate: {err}")
         obj["results"]["rated_torque_Nm"] = rating["rated_torque_Nm"]
         obj["results"]["limited_by"] = rating["limited_by"]
         sys.stdout.write(to_json(obj))

@@ -13,7 +13,6 @@ from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 import triangle as tr
 from numpy.typing import NDArray
 from skfem import Basis, ElementTriP2, ElementVector, MeshTri, asm
@@ -137,17 +136,3 @@ def normal_penalty(model: Elastic, nodes: NDArray, normals: NDArray, stiffness: 
     cols = np.concatenate([ix, iy, ix, iy])
     vals = stiffness * np.concatenate([nx * nx, nx * ny, ny * nx, ny * ny])
     return sp.csr_matrix((vals, (rows, cols)), shape=(n, n))
-
-
-def fix_dofs(K: sp.spmatrix, dofs: NDArray) -> tuple[spla.SuperLU, NDArray]:
-    """LU of K with ``dofs`` held at zero; returns the factor and the free dofs."""
-    free = np.setdiff1d(np.arange(K.shape[0]), dofs)
-    return spla.splu(K.tocsr()[free][:, free].tocsc()), free
-
-
-def solve_fixed(K: sp.spmatrix, f: NDArray, dofs: NDArray) -> NDArray:
-    """Displacements for loads f with ``dofs`` held at zero (f may be (n,) or (n, m))."""
-    lu, free = fix_dofs(K, dofs)
-    u = np.zeros(f.shape)
-    u[free] = lu.solve(np.ascontiguousarray(f[free]))
-    return u

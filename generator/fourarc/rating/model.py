@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 
 from ..geometry.design import Design
 from ..params.materials import MATERIALS, Material
+from ..params.schema import ParamError
 from . import band as band_mod
 from . import springs
 from .contact import Contacts, engagement_depth, first_contacts, sliding_speeds
@@ -168,7 +169,12 @@ def build_chain(design: Design, res: Resolution, full: bool) -> Chain:
     """Contacts, the band's flexibility (full FE or reduced) and every series compliance."""
     p = design.inputs
     flex_mat, ring_mat = MATERIALS[p["material"]], MATERIALS[STRUCTURE_MATERIAL]
+    if design.root_margin < 0.0:  # the band FE needs a rim under the teeth, as the parts do
+        raise ParamError("h", design._root_message())
     contacts = first_contacts(design, 1.0)
+    if not len(contacts.tooth):
+        raise ParamError("tooth", "no flex tooth reaches the circular spline within a quarter pitch of output "
+                         "turn: nothing would carry torque")
     R, wall = design.cam.R, p["wall"]
     cup_length = p["cup_length"] if p["cup_length"] is not None else 0.8 * p["df"]
     clamp = _clamp_radius(design)
@@ -465,8 +471,9 @@ def _figures(design: Design, chain: Chain, table: Table, t_rated: float, t_peak:
     sig_t = fmax(s_r) * chain.flex_sector.rim_stress_per_N
     # friction: cam (preload of the band spread by delta, plus the separating force) and teeth
     mu = p["friction"] if p["bearing"] == "printed" else BALL_BEARING_FRICTION
-    preload = design.delta / (2.0 * springs.RING_ALONG * design.cam.R ** 3 / (
-        MATERIALS[p["material"]].E_MPa * p["band_width"] * design.rim_thickness ** 3 / 12.0))
+    # the cam spreads the band's long axis by delta/2 each side: a ring under two opposed loads
+    preload = 0.5 * design.delta / springs.ring_radial_compliance(
+        design.cam.R, design.rim_thickness, p["band_width"], MATERIALS[p["material"]].E_MPa)
     r_long = design.cam.long_radius
     drag = 2.0 * mu * preload * r_long
     slip = sliding_speeds(design, chain.contacts)
