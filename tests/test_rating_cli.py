@@ -88,3 +88,12 @@ def test_design_json_reports_an_unratable_design_without_failing(capsys):
     obj = json.loads(capsys.readouterr().out)
     assert obj["results"]["rated_torque_Nm"] is None and obj["results"]["limited_by"] is None
     assert any(w.startswith("rate: h:") for w in obj["warnings"])
+
+
+@pytest.mark.parametrize("args, name", [(["--friction", "nan"], "friction"), (["--friction", "-0.1"], "friction"),
+                                        (["--cam-shape", "ellipse"], "cam_shape"),
+                                        (["--target-torque", "-1"], "target_torque")])
+def test_bad_rating_parameters_exit_2(args, name, capsys):
+    assert main(["rate", "--fast", *args]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"fourarc: error: {name}:")

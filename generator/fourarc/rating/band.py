@@ -53,8 +53,8 @@ class Flexibility:
     C: NDArray
     t_theta: float
     t_lam: NDArray
-    radial: NDArray          # radial displacement at each contact per theta / per contact force
-    radial_theta: NDArray
+    radial: NDArray          # inward radial displacement at each contact per contact force (mm/N)
+    radial_theta: NDArray    # the same per unit output rotation (mm/rad)
     basis_theta: NDArray | None = None   # FE displacement per unit theta (full model only)
     basis_lam: NDArray | None = None     # FE displacement per unit contact force (columns)
 
@@ -142,7 +142,7 @@ def band_flexibility(band: BandModel, contacts: Contacts, radius: float) -> Flex
     rows = [patch_operator(m, m.nodes_near(contacts.point[i], radius), contacts.normal[i])
             for i in range(len(contacts.tooth))]
     er = contacts.point / np.linalg.norm(contacts.point, axis=1)[:, None]
-    radial_rows = [patch_operator(m, m.nodes_near(contacts.point[i], radius), er[i])
+    radial_rows = [patch_operator(m, m.nodes_near(contacts.point[i], radius), -er[i])  # inward positive
                    for i in range(len(contacts.tooth))]
     B = sp.vstack(rows).tocsr() if rows else sp.csr_matrix((0, m.ndofs))
     Br = sp.vstack(radial_rows).tocsr() if radial_rows else sp.csr_matrix((0, m.ndofs))

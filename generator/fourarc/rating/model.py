@@ -64,7 +64,7 @@ class Resolution:
         return Resolution(self.band * f, self.sector * f, self.axisym * f)
 
 
-FULL = Resolution(band=0.3, sector=0.2, axisym=0.5)
+FULL = Resolution(band=0.4, sector=0.2, axisym=0.5)
 FAST = Resolution(band=0.0, sector=0.3, axisym=1.0)
 
 
@@ -292,7 +292,8 @@ def separation(chain: Chain, s: band_mod.LoadState) -> float:
     """Radial travel (mm) pushing the loaded flex teeth out of the ring at a load state."""
     lobe = _lobe(chain.contacts)
     force = float(np.sum(s.forces[lobe] * np.maximum(chain.contacts.radial_in[lobe], 0.0)))
-    local = float(np.max(np.where(s.forces > 0.0, s.radial_mm, 0.0))) if s.forces.size else 0.0
+    squeeze = chain.flex.radial @ s.forces  # the band's own inward give under the tooth forces
+    local = float(np.max(np.where(s.forces > 0.0, squeeze, 0.0))) if s.forces.size else 0.0
     loosen = min(force * chain.band_ring_radial, chain.cam_clearance)
     return force * (chain.ring_radial + chain.cam_radial) + max(local, 0.0) + loosen
 
@@ -341,6 +342,11 @@ def rate_with_model(design: Design, fast: bool = False, convergence: bool = True
         out["mesh_convergence"] = {
             "K1": _rel(finer.values["K1"], rating.values["K1"]),
             "ratcheting_torque": _rel(finer.values["ratcheting"], rating.values["ratcheting"]),
+            # per newton: sharp printed root corners make these mesh-dependent (a stress singularity)
+            "tooth_root_stress_flex": _rel(finer.chain.flex_sector.root_stress_per_N,
+                                           rating.chain.flex_sector.root_stress_per_N),
+            "tooth_root_stress_circular": _rel(finer.chain.ring_sector.root_stress_per_N,
+                                               rating.chain.ring_sector.root_stress_per_N),
         }
     return out, rating
 
