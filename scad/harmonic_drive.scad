@@ -7,8 +7,8 @@ include <fourarc.scad>
 /* [Part] */
 // what to draw: one part (F6 in under 2 s; the conjugate ring is swept natively), all printable parts
 // side by side, or the assembly
-// ("all" and "assembly": preview with F5; F6 unions every part, minutes in OpenSCAD 2021.01)
-part = "flex_spline"; // [all, wave_generator, flex_spline, circular_spline, motor_mount, assembly]
+// ("all" and "assembly": preview with F5; F6 needs OpenSCAD 2025: 2021.01 refuses it)
+part = "flex_spline"; // [all, wave_generator, flex_spline, circular_spline, motor_mount, housing, output_flange, end_cover, assembly]
 // assembly only: distance the parts are pulled apart along the axis [mm]
 explode = 0; // [0:1:80]
 
@@ -53,8 +53,14 @@ h = 1.5; // [0:0.05:20]
 /* [Print] */
 // flex-spline wall thickness under the teeth (neutral line mid-wall) [mm]
 wall = 1; // [0.3:0.05:10]
-// print clearance of fits and tooth flanks [mm]
+// tooth clearance: the circular spline's bore grows by this much [mm]
 clearance = 0.15; // [0:0.01:1]
+// radial clearance of the flex bore on the printed cam (0: perimeter-matched, run on grease; each 0.01 mm costs about 0.01 mm of long-axis reach) [mm]
+cam_fit = 0; // [-0.1:0.01:0.5]
+// radius of every tooth tip corner, both splines (a 0.4 mm nozzle rounds convex corners to about 0.2 mm anyway) [mm]
+tip_radius = 0.2; // [0:0.01:1]
+// radius of the flex teeth's root fillets (and of a standard circular spline's space corners) [mm]
+root_fillet = 0.2; // [0:0.01:1]
 // flex-spline material (bending-strain check, `fourarc rate`; params/materials.py)
 material = "petg"; // [petg, pla, nylon, tpu]
 // free text shown in file headers
@@ -158,6 +164,9 @@ design = fourarc_design([
     ["h", h],
     ["wall", wall],
     ["clearance", clearance],
+    ["cam_fit", cam_fit],
+    ["tip_radius", tip_radius],
+    ["root_fillet", root_fillet],
     ["material", material],
     ["title", title],
     ["fn", fn],

@@ -77,21 +77,31 @@ def test_stiffer_material_stiffer_drive():
     assert k3["pla"] > k3["petg"] > k3["nylon"]
 
 
-def test_ratcheting_rises_with_lambda_and_a_thicker_rim():
-    by_lambda = [_fast(**{"lambda": lam})["ratcheting_torque_Nm"] for lam in (0.995, 1.0, 1.005)]
+def test_ratcheting_rises_with_deeper_engagement_and_a_thicker_rim():
+    """lambda deepens the engagement of a standard ring (a conjugate ring is re-cut to every lambda,
+    so there the addendum deepens it); both raise the ratcheting torque."""
+    runs = [_fast(**{"lambda": lam, "tooth": "involute"}) for lam in (0.995, 1.0, 1.005)]
+    depth = [r["engagement_depth_mm"] for r in runs]
+    assert depth[0] < depth[1] < depth[2]
+    by_lambda = [r["ratcheting_torque_Nm"] for r in runs]
     assert by_lambda[0] < by_lambda[1] < by_lambda[2]
+    by_addendum = [_fast(addendum=a)["ratcheting_torque_Nm"] for a in (0.5, 0.6, 0.7)]
+    assert by_addendum[0] < by_addendum[1] < by_addendum[2]
     by_wall = [_fast(wall=w)["ratcheting_torque_Nm"] for w in (0.8, 1.0, 1.2)]
     assert by_wall[0] < by_wall[1] < by_wall[2]
 
 
 def test_root_stress_falls_with_a_larger_root_fillet():
-    """No root-fillet parameter exists on this branch: the fillet goes straight to the tooth FE."""
-    design = Design(validate({}))
-    c = first_contacts(design, 1.0)
+    """The same load (the default design's first contact) on teeth printed with root_fillet 0, 0.1, 0.2 mm.
+
+    Beyond 0.2 mm the default's tooth space leaves no room for a larger fillet: the
+    stress stays within 4 % of the 0.2 mm value (measured 0.099 and 0.096 MPa/N).
+    """
+    c = first_contacts(Design(validate({})), 1.0)
     i = int(np.argmin(c.beta))
     petg = MATERIALS["petg"]
-    stress = [band_mod.flex_sector(design, petg.E_MPa, petg.poisson, c.point[i], c.normal[i], 0.2,
-                                   fillet_mm=f).root_stress_per_N for f in (0.0, 0.2, 0.4)]
+    stress = [band_mod.flex_sector(Design(validate({"root_fillet": f})), petg.E_MPa, petg.poisson, c.point[i],
+                                   c.normal[i], 0.1).root_stress_per_N for f in (0.0, 0.1, 0.2)]
     assert stress[0] > stress[1] > stress[2]
 
 

@@ -160,14 +160,6 @@ def band_flexibility(band: BandModel, contacts: Contacts, radius: float) -> Flex
 
 # -- one tooth sector: the reduced tooth stiffness and the root stress ---------------
 
-def close_corners(outline: NDArray, fillet_mm: float) -> NDArray:
-    """The outline with every concave corner rounded to at least ``fillet_mm`` (a morphological closing)."""
-    if fillet_mm <= 0.0:
-        return outline
-    poly = shapely.Polygon(outline).buffer(fillet_mm, quad_segs=16).buffer(-fillet_mm, quad_segs=16)
-    return np.asarray(shapely.geometry.polygon.orient(poly, 1.0).exterior.coords)[:-1]
-
-
 @dataclass(frozen=True)
 class SectorResult:
     """One loaded tooth in a three-tooth sector: normal stiffness (N/mm) and stresses per N (MPa/N)."""
@@ -181,12 +173,12 @@ class SectorResult:
 
 
 def flex_sector(design: Design, E_MPa: float, poisson: float, point: NDArray, normal: NDArray,
-                max_edge_mm: float, fillet_mm: float = 0.0) -> SectorResult:
+                max_edge_mm: float) -> SectorResult:
     """Flex tooth (the printed band outline) with a pitch each side, on the cam, loaded at ``point``.
 
     Undeformed band frame; the sector is cut from the band around the tooth at
     ``point``. The inner face rests on the cam (normal support), the radial cuts
-    are held (the rest of the rim), ``fillet_mm`` > 0 rounds the root corners.
+    are held (the rest of the rim). The teeth are the printed ones (tip radius, root fillet).
     """
     p = design.inputs
     zf, R, wall = p["zf"], design.cam.R, p["wall"]
@@ -203,7 +195,6 @@ def flex_sector(design: Design, E_MPa: float, poisson: float, point: NDArray, no
     if sector.geom_type != "Polygon":
         sector = max(sector.geoms, key=lambda g: g.area)
     outline = np.asarray(shapely.geometry.polygon.orient(sector, 1.0).exterior.coords)[:-1]
-    outline = _closed_sector(outline, fillet_mm, mid, half, r_in)
     mesh = mesh_polygons([outline], [], max_edge_mm)
     model = Elastic(mesh, E_MPa, poisson, p["band_width"])
     pts = model.dof_points[model.boundary_nodes]
@@ -216,21 +207,8 @@ def flex_sector(design: Design, E_MPa: float, poisson: float, point: NDArray, no
     K = model.K + normal_penalty(model, inner, er_in, PENALTY * E_MPa * p["band_width"])
     K = K + normal_penalty(model, cut, np.tile([1.0, 0.0], (len(cut), 1)), PENALTY * E_MPa * p["band_width"])
     K = K + normal_penalty(model, cut, np.tile([0.0, 1.0], (len(cut), 1)), PENALTY * E_MPa * p["band_width"])
-    return _load_patch(design, model, K.tocsc(), point, normal, r_in + wall, teeth_outside=True)
-
-
-def _closed_sector(outline: NDArray, fillet_mm: float, mid: float, half: float, r_in: float) -> NDArray:
-    if fillet_mm <= 0.0:
-        return outline
-    # round only the concave corners of the toothed edge: close, then restore the cuts and inner face
-    closed = shapely.Polygon(close_corners(outline, fillet_mm))
-    a = np.linspace(mid - half, mid + half, 64)
-    wedge = shapely.Polygon(np.concatenate([[[0.0, 0.0]], 4.0 * r_in * np.stack([np.cos(a), np.sin(a)], -1)]))
-    keep = closed.intersection(wedge).difference(shapely.Point(0, 0).buffer(r_in, quad_segs=512))
-    keep = keep.union(shapely.Polygon(outline)).intersection(wedge)
-    if keep.geom_type != "Polygon":
-        keep = max(keep.geoms, key=lambda g: g.area)
-    return np.asarray(shapely.geometry.polygon.orient(keep, 1.0).exterior.coords)[:-1]
+    root = design.flex_tooth.low_radius - design.cam.R0 + R  # tooth root in the band's frame
+    return _load_patch(design, model, K.tocsc(), point, normal, r_in + wall, root, teeth_outside=True)
 
 
 def ring_sector(design: Design, E_MPa: float, poisson: float, point: NDArray, normal: NDArray,
@@ -260,15 +238,17 @@ def ring_sector(design: Design, E_MPa: float, poisson: float, point: NDArray, no
     K = model.K
     for d in ([1.0, 0.0], [0.0, 1.0]):
         K = K + normal_penalty(model, held, np.tile(d, (len(held), 1)), PENALTY * E_MPa * p["band_width"])
-    return _load_patch(design, model, K.tocsc(), point, normal, r_root, teeth_outside=False)
+    return _load_patch(design, model, K.tocsc(), point, normal, r_root, r_root, teeth_outside=False)
 
 
 def _load_patch(design: Design, model: Elastic, K: sp.spmatrix, point: NDArray, normal: NDArray,
-                zone_radius: float, teeth_outside: bool) -> SectorResult:
+                zone_radius: float, root_radius: float, teeth_outside: bool) -> SectorResult:
     """Unit patch load at ``point``; stiffness, radial travel and peak stresses away from the patch.
 
     Teeth lie beyond ``zone_radius`` (flex: the rim's outer face) or inside it
-    (ring: the root circle); the rest is the rim.
+    (ring: the root circle); the rest is the rim. Root stress is the largest
+    principal stress within 0.1 module outside / 0.3 module inside the tooth of
+    ``root_radius`` (the fillets), so the contact's own stress is not taken for it.
     """
     radius = patch_radius(design)
     nodes = model.nodes_near(point, radius)
@@ -281,7 +261,10 @@ def _load_patch(design: Design, model: Elastic, K: sp.spmatrix, point: NDArray, 
     away = np.linalg.norm(cen - point, axis=1) > 3.0 * radius + 0.25 * design.mt
     rc = np.linalg.norm(cen, axis=1)
     tooth_zone = rc > zone_radius if teeth_outside else rc < zone_radius
-    root = float(principal[away & tooth_zone].max()) if np.any(away & tooth_zone) else float(principal.max())
+    m = design.mt
+    into_tooth = (rc - root_radius) if teeth_outside else (root_radius - rc)
+    root_zone = away & (into_tooth >= -0.1 * m) & (into_tooth <= 0.3 * m)
+    root = float(principal[root_zone].max()) if np.any(root_zone) else float(principal[away & tooth_zone].max())
     rim = float(vm[away & ~tooth_zone].max()) if np.any(away & ~tooth_zone) else 0.0
     return SectorResult(stiffness=1.0 / disp, radial_compliance=radial, root_stress_per_N=root,
                         rim_stress_per_N=rim, model=model, displacement=u)

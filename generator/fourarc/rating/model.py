@@ -210,7 +210,7 @@ def build_chain(design: Design, res: Resolution, full: bool) -> Chain:
     body = annulus_torsion_stiffness(bore_root, bolt_radius, ring_height, ring_mat.G_MPa)
     return Chain(contacts=contacts, flex=flex, ring_compliance=1.0 / rs.stiffness, ring_radial=ring_radial,
                  cam_radial=cam_radial, band_ring_radial=band_ring,
-                 cam_clearance=p["clearance"] if p["bearing"] == "printed" else 0.0, body_stiffness=body,
+                 cam_clearance=max(p["cam_fit"], 0.0) if p["bearing"] == "printed" else 0.0, body_stiffness=body,
                  engagement=engagement_depth(design), flex_sector=fs, ring_sector=rs,
                  cup_stiffness=K_cup, band=band)
 
