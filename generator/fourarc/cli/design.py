@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..params.schema import ParamError
 from . import add_design_options, inputs_from
 
 
@@ -36,8 +37,17 @@ def run(args: argparse.Namespace) -> int:
     if args.strict:
         check.require_no_interference()
     if args.json:
+        from ..rating.model import rate
+
         obj = design_object(design)
         obj["warnings"].extend(check.warnings)
+        try:  # `fourarc rate --fast`; a design that cannot carry load is reported, not refused
+            rating = rate(design, fast=True, convergence=False)
+        except ParamError as err:
+            rating = {"rated_torque_Nm": None, "limited_by": None}
+            obj["warnings"].append(f"rate: {err}")
+        obj["results"]["rated_torque_Nm"] = rating["rated_torque_Nm"]
+        obj["results"]["limited_by"] = rating["limited_by"]
         sys.stdout.write(to_json(obj))
     else:
         sys.stdout.write(text_report(design, name) + "".join(f"warning: {w}\n" for w in check.warnings))
