@@ -103,7 +103,8 @@ PARAMS: tuple[Param, ...] = (
           "rounds convex corners to about 0.2 mm anyway)", "Print", unit="mm", min=0.0, max=1.0, step=0.01),
     Param("root_fillet", "float", 0.2, "radius of the flex teeth's root fillets (and of a standard "
           "circular spline's space corners)", "Print", unit="mm", min=0.0, max=1.0, step=0.01),
-    Param("material", "choice", "petg", "flex-spline material, for the bending-strain check", "Print",
+    Param("material", "choice", "petg",
+          "flex-spline material (bending-strain check, `fourarc rate`; params/materials.py)", "Print",
           choices=("petg", "pla", "nylon", "tpu")),
     Param("title", "text", "", "free text shown in file headers", "Print", max_length=80),
     Param("fn", "int", 96, "segments of round features ($fn)", "Print", min=24, max=720, step=4),
@@ -169,6 +170,14 @@ PARAMS: tuple[Param, ...] = (
           unit="mm", min=2.0, max=6.0, step=0.1),
     Param("pilot_diameter", "float", 22.4, "hole for the NEMA 17 pilot boss (22 mm)", "Parts",
           unit="mm", min=10.0, max=40.0, step=0.1),
+    # -- load rating (`fourarc rate`) -----------------------------------------
+    Param("cam_shape", "choice", "four_arc",
+          "wave-generator shape for rating and simulation only (sinusoid: eq 1, same delta; parts are four-arc)",
+          "Rating", choices=("four_arc", "sinusoid")),
+    Param("friction", "float", 0.08, "friction coefficient at cam and teeth (greased PTFE-filled on PETG)",
+          "Rating", min=0.0, max=1.0, step=0.01),
+    Param("target_torque", "float", None, "output torque the drive must carry; build warns below it (unset: none)",
+          "Rating", unit="N*m", min=0.0, max=10000.0, step=0.1, optional=True, unset_scad=-1),
 )
 
 BY_NAME: Mapping[str, Param] = MappingProxyType({p.name: p for p in PARAMS})
@@ -287,6 +296,13 @@ def check_rules(values: Mapping[str, Any]) -> None:
     if R0 <= 0.1 * values["df"] / 2.0:
         raise ParamError("lambda", f"the deformation delta = {delta:.4g} mm is too large for df "
                          f"(arc radius R0 = {R0:.4g} mm, eq 9)")
+
+
+def check_printable(values: Mapping[str, Any]) -> None:
+    """Rules for making parts only: the printed wave generator is always the four-arc cam."""
+    if values["cam_shape"] != "four_arc":
+        raise ParamError("cam_shape", f"{values['cam_shape']!r} is for `fourarc rate`/`simulate` only; "
+                         "parts are built with the four-arc cam (set cam_shape = \"four_arc\")")
 
 
 def validate(values: Mapping[str, Any]) -> Inputs:
