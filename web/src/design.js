@@ -1,7 +1,9 @@
 // The design object of `fourarc design --json` ({inputs, results, as_assembled, warnings}) from the
 // library's echo (src/design.scad), its warnings with Python's texts, and the design's TOML. Plain JS,
-// no DOM. Left out: the simulation's mesh-check warnings (fourarc.sim.check_mesh), and the as-assembled
-// line when the fits leave slack (null, with one warning): both need Python.
+// no DOM. Left out, because they need Python: the simulation's mesh-check warnings
+// (fourarc.sim.check_mesh), the rating keys rated_torque_Nm and limited_by (`fourarc rate`; fourarc
+// build's design.json leaves them out too), and the as-assembled line when the fits leave slack (null,
+// with one warning).
 
 /** The design-report entry: the Customizer entry without its fourarc_drive() call, then src/design.scad. */
 export function reportSource(entry, report) {

@@ -111,7 +111,9 @@ test("the zip holds every part, design.toml and design.json (= fourarc design --
     for (const config of [path.join(ROOT, "examples", "robot_joint_40.toml"), tomlPath]) {
       const python = JSON.parse(execFileSync(fourarc, ["design", "--config", config, "--json"], { encoding: "utf8" }));
       assert.deepEqual(design.inputs, python.inputs, `${config}: inputs differ`);
-      assert.deepEqual(Object.keys(design.results), Object.keys(python.results), `${config}: results keys`);
+      // less the two rating keys of `fourarc rate`, as fourarc build's design.json
+      assert.deepEqual(Object.keys(design.results), Object.keys(python.results).filter((k) => !["rated_torque_Nm", "limited_by"].includes(k)),
+                       `${config}: results keys`);
       assert.deepEqual(Object.keys(design.as_assembled), Object.keys(python.as_assembled), `${config}: as_assembled keys`);
       // Python's design warnings come first, then the mesh check's (which the page leaves out)
       assert.deepEqual(design.warnings, python.warnings.slice(0, design.warnings.length), `${config}: warnings`);
