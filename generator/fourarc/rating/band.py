@@ -191,12 +191,7 @@ def flex_sector(design: Design, E_MPa: float, poisson: float, point: NDArray, no
     mid = 2.0 * math.pi * k / zf
     a = np.linspace(mid - half, mid + half, 64)
     wedge = shapely.Polygon(np.concatenate([[[0.0, 0.0]], 2.0 * R * np.stack([np.cos(a), np.sin(a)], -1)]))
-    sector = band.intersection(wedge)
-    if sector.geom_type != "Polygon":
-        sector = max(sector.geoms, key=lambda g: g.area)
-    outline = np.asarray(shapely.geometry.polygon.orient(sector, 1.0).exterior.coords)[:-1]
-    mesh = mesh_polygons([outline], [], max_edge_mm)
-    model = Elastic(mesh, E_MPa, poisson, p["band_width"])
+    model = _sector_model(band.intersection(wedge), E_MPa, poisson, p["band_width"], max_edge_mm)
     pts = model.dof_points[model.boundary_nodes]
     r = np.linalg.norm(pts, axis=1)
     ang = np.arctan2(pts[:, 1], pts[:, 0])
@@ -227,18 +222,22 @@ def ring_sector(design: Design, E_MPa: float, poisson: float, point: NDArray, no
     half = 1.5 * 2.0 * math.pi / zc
     a = np.linspace(mid - half, mid + half, 96)
     outer = shapely.Polygon(np.concatenate([[[0.0, 0.0]], r_out * np.stack([np.cos(a), np.sin(a)], -1)]))
-    sector = outer.difference(shapely.Polygon(bore))
-    if sector.geom_type != "Polygon":
-        sector = max(sector.geoms, key=lambda g: g.area)
-    outline = np.asarray(shapely.geometry.polygon.orient(sector, 1.0).exterior.coords)[:-1]
-    mesh = mesh_polygons([outline], [], max_edge_mm)
-    model = Elastic(mesh, E_MPa, poisson, p["band_width"])
+    model = _sector_model(outer.difference(shapely.Polygon(bore)), E_MPa, poisson, p["band_width"], max_edge_mm)
     pts = model.dof_points[model.boundary_nodes]
     held = model.boundary_nodes[np.linalg.norm(pts, axis=1) > r_out - 1e-3 * max_edge_mm - 1e-6 * r_out]
     K = model.K
     for d in ([1.0, 0.0], [0.0, 1.0]):
         K = K + normal_penalty(model, held, np.tile(d, (len(held), 1)), PENALTY * E_MPa * p["band_width"])
     return _load_patch(design, model, K.tocsc(), point, normal, r_root, r_root, teeth_outside=False)
+
+
+def _sector_model(sector: shapely.Geometry, E_MPa: float, poisson: float, thickness: float, max_edge_mm: float
+                  ) -> Elastic:
+    """Mesh a sector cut from a spline (its largest piece, should the cut leave slivers)."""
+    if sector.geom_type != "Polygon":
+        sector = max(sector.geoms, key=lambda g: g.area)
+    outline = np.asarray(shapely.geometry.polygon.orient(sector, 1.0).exterior.coords)[:-1]
+    return Elastic(mesh_polygons([outline], [], max_edge_mm), E_MPa, poisson, thickness)
 
 
 def _load_patch(design: Design, model: Elastic, K: sp.spmatrix, point: NDArray, normal: NDArray,
