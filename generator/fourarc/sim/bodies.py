@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol
 
 import numpy as np
@@ -107,12 +108,15 @@ class SampledLine:
         kappa = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.hypot(d1[:, 0], d1[:, 1]) ** 3
         return float(1.0 / kappa.max())
 
-    def _spline(self, s: NDArray, nu: int = 0) -> NDArray:
+    @cached_property
+    def _curve(self):
         from scipy.interpolate import CubicSpline
 
         nodes = np.linspace(0.0, self.perimeter, len(self.xy) + 1)
-        spline = CubicSpline(nodes, np.concatenate([self.xy, self.xy[:1]]), bc_type="periodic")
-        return spline(np.mod(s, self.perimeter), nu)
+        return CubicSpline(nodes, np.concatenate([self.xy, self.xy[:1]]), bc_type="periodic")
+
+    def _spline(self, s: NDArray, nu: int = 0) -> NDArray:
+        return self._curve(np.mod(s, self.perimeter), nu)  # built once: frame() runs per chunk and step
 
     def frame(self, s: ArrayLike, offset: float = 0.0) -> tuple[NDArray, NDArray, NDArray]:
         s = np.atleast_1d(np.asarray(s, dtype=float))
