@@ -71,6 +71,11 @@ class FourArcCam:
         """Short-axis radius R1 - E = df/2 - delta/2 (eq 7)."""
         return self.R1 - self.E
 
+    @property
+    def polar_angle_B(self) -> float:
+        """Polar angle of B, where arc AB ends (rad): atan(R0 / (sqrt 2 E + R0))."""
+        return math.atan2(self.R0 / SQRT2, self.E + self.R0 / SQRT2)
+
     def offset(self, t: float) -> "FourArcCam":
         """The curve at normal offset t (outward positive): same centres, radii + t."""
         return FourArcCam(self.R0 + t, self.R1 + t, self.E)
@@ -185,9 +190,7 @@ def polar_radius(cam: FourArcCam, phi: ArrayLike) -> NDArray:
     """
     phi = np.asarray(phi, dtype=float)
     q = np.abs(np.mod(phi + math.pi / 2, math.pi) - math.pi / 2)  # fold into [0, pi/2]
-    bx = cam.E + cam.R0 / SQRT2
-    by = cam.R0 / SQRT2
-    phi_b = math.atan2(by, bx)
+    phi_b = cam.polar_angle_B
     c, s = np.cos(q), np.sin(q)
     r_ab = cam.E * c + np.sqrt(cam.R0 ** 2 - (cam.E * s) ** 2)
     r_bc = -cam.E * s + np.sqrt(cam.R1 ** 2 - (cam.E * c) ** 2)

@@ -87,7 +87,16 @@ class AssembledLine:
     @property
     def max_deviation_AB(self) -> float:
         """Largest radial distance from the design four-arc over arc AB (polar angle up to B), mm."""
-        return self.ring.deviation(lambda t: cam_mod.polar_radius(self.design, t), arc_AB_end_deg(self.design))
+        return self.ring.deviation(lambda t: cam_mod.polar_radius(self.design, t),
+                                   math.degrees(self.design.polar_angle_B))
+
+    @property
+    def on_support(self) -> FourArcCam | None:
+        """The four-arc the ring lies on when it needs no solve (no slack, or stretched), else None.
+
+        The one test of "is the assembled line a four-arc": the simulation places teeth on it.
+        """
+        return None if self.ring.solved else self.design.offset(-self.slack)
 
     def as_dict(self) -> dict[str, object]:
         lo, hi = self.ring.contact_deg
@@ -102,11 +111,6 @@ class AssembledLine:
             "hoop_strain": self.ring.hoop_strain,
             "fits": [{"name": f.name, "parameter": f.parameter, "gap": f.gap} for f in self.fits],
         }
-
-
-def arc_AB_end_deg(cam: FourArcCam) -> float:
-    """Polar angle of B (deg): where arc AB ends, atan(R0 / (sqrt 2 E + R0))."""
-    return math.degrees(math.atan2(cam.R0, math.sqrt(2.0) * cam.E + cam.R0))
 
 
 def wave_generator_fits(cam: FourArcCam, df: float, wall: float, bearing: str, cam_fit: float) -> tuple[Fit, ...]:

@@ -108,7 +108,7 @@ def printed_contact(design: Design, sim: Simulation) -> tuple[FirstContact, str]
     slack) and ``sim`` ran on the four-arc, its backlash angles are reused.
     """
     line = design.assembled
-    on_design = not line.ring.solved and line.slack == 0.0
+    on_design = line.on_support == design.cam
     name = "design four-arc (the fits leave no slack)" if on_design else "assembled ring model"
     reuse = None
     if on_design and sim.cam == "fourarc":

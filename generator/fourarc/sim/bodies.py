@@ -139,8 +139,8 @@ def neutral_line(design: Design, cam: str = "fourarc") -> NeutralLine:
         return SinusoidLine(sin_mod.sinusoid_cam(design.inputs["df"], design.delta))
     if cam == "assembled":
         line = design.assembled
-        if not line.ring.solved:  # no slack: the ring lies on the support, itself a four-arc
-            return FourArcLine(design.cam.offset(-line.slack))
+        if line.on_support is not None:  # no slack (or stretched): the ring lies on a four-arc
+            return FourArcLine(line.on_support)
         xy = line.ring.closed()
         return SampledLine(xy=xy, perimeter=design.cam.perimeter, R=design.cam.R)
     if cam != "fourarc":
