@@ -1772,13 +1772,11 @@ module fourarc_assembly(d, explode = 0) {
     color("orange") translate([0, 0, bz + fourarc_get(lay, "cup_length") + 3 * explode]) rotate([180, 0, 0])
         fourarc_flex_spline(d);
     out = fourarc_output_stack(d, lay);
-    race = fourarc_get(out, "race");
-    // as generator/fourarc/parts/drive.py placements(): housing and a race cover are printed upside down
+    // as generator/fourarc/parts/drive.py placements(): the housing and the end cover are printed upside down
     color("lightsteelblue") translate([0, 0, fourarc_get(out, "z_top") + 4 * explode]) mirror([0, 0, 1]) fourarc_housing(d);
     color("tomato") translate([0, 0, fourarc_get(out, "z_diaphragm") + 5 * explode]) fourarc_output_flange(d);
     color("lightsteelblue")
-        if (is_undef(race)) translate([0, 0, fourarc_get(out, "z_top") + 6 * explode]) fourarc_end_cover(d);
-        else translate([0, 0, fourarc_get(out, "z_cover_top") + 6 * explode]) mirror([0, 0, 1]) fourarc_end_cover(d);
+        translate([0, 0, fourarc_get(out, "z_cover_top") + 6 * explode]) mirror([0, 0, 1]) fourarc_end_cover(d);
 }
 
 // Module: fourarc_drive()
@@ -2094,9 +2092,9 @@ function fourarc_output_stack(d, lay = undef) =
          housing_bore = max(cs_root, flex_reach) + 0.5)
     assert(g("output_bolts") > 0, "output_bolts: the output flange needs output bolts into the diaphragm")
     assert(housing_bore <= housing_r - 2, "housing_wall: the housing tube would be thinner than 2 mm")
-    // the cover's screws and the housing's tap holes share a circle midway in the tube's wall
-    let (widest = max(g("housing_bolt_hole"), g("tap_hole")))
-    assert(0.5 * (housing_r - housing_bore) - _FA_HOLE_WEB >= 0.5 * widest,
+    // the cover's screws and the housing's tap holes share the housing screws' circle in the tube's wall
+    let (widest = max(g("housing_bolt_hole"), g("tap_hole")), rc = 0.5 * L("housing_bolt_circle"))
+    assert(min(rc - housing_bore, housing_r - rc) - _FA_HOLE_WEB >= 0.5 * widest,
            str("housing_wall: the cover screws' ", widest, " mm holes leave under ", _FA_HOLE_WEB,
                " mm of the ", housing_r - housing_bore, " mm housing tube"))
     let (z_housing = g("mount_thickness") + g("head_clearance") + g("band_width"),
@@ -2104,7 +2102,7 @@ function fourarc_output_stack(d, lay = undef) =
          z_disc_top = z_diaphragm + g("flange_thickness"),
          common = [["housing_bore", housing_bore], ["housing_r", housing_r], ["z_housing", z_housing],
                    ["z_diaphragm", z_diaphragm], ["flange_r", L("wall_out") - 0.5],
-                   ["cover_bolt_circle", housing_bore + housing_r]])
+                   ["cover_bolt_circle", L("housing_bolt_circle")]])
     g("output_bearing") == "bb6"
         ? let (ball = g("ball_diameter"), groove = 0.5 * ball + g("race_clearance"),
                hub_r = bolt_r - hole_r - 1, pitch_d = 2 * (hub_r + 0.25 * ball))
@@ -2119,52 +2117,46 @@ function fourarc_output_stack(d, lay = undef) =
                           ["shoulder_r", _fa_race_hub_r(race)], ["lip_r", _fa_race_outer_r(race)],
                           ["load_bolt_circle", _fa_race_hub_r(race) - groove + 0.25 * ball + centre_r]])
         : let (bearing = _fa_output_bearing(d, bolt_r, hole_r, centre_r, housing_r),
-               z_bearing = z_disc_top + _FA_AXIAL_GAP + _FA_LIP_THICKNESS, z_top = z_bearing + fourarc_bearing_width(bearing))
-          concat(common, [["bearing", bearing], ["race", undef], ["z_bearing", z_bearing], ["z_top", z_top],
-                          ["z_cover_top", z_top + g("cover_thickness")],
-                          ["z_hub_top", z_top + g("cover_thickness") + _FA_HUB_PROUD],
+               z_bearing = z_disc_top + _FA_AXIAL_GAP + _FA_LIP_THICKNESS,
+               // the housing ends at the bearing's outer ring; the ring's seat is in the end cover
+               z_cover_top = z_bearing + fourarc_bearing_width(bearing) + g("cover_thickness"))
+          concat(common, [["bearing", bearing], ["race", undef], ["z_bearing", z_bearing], ["z_top", z_bearing],
+                          ["z_cover_top", z_cover_top], ["z_hub_top", z_cover_top + _FA_HUB_PROUD],
                           ["shoulder_r", 0.5 * fourarc_bearing_bore(bearing) + _FA_RING_SHOULDER],
                           ["lip_r", 0.25 * (fourarc_bearing_bore(bearing) + fourarc_bearing_od(bearing)) + 1],
                           ["load_bolt_circle", 0.5 * (fourarc_bearing_bore(bearing) + 2 * centre_r)]]);
 
 // Function&Module: fourarc_housing()
-// Synopsis: The housing tube from the circular spline to the output bearing, print-oriented (bearing end down).
+// Synopsis: The housing tube from the circular spline to the output bearing, print-oriented (top plate down).
 // Usage: As a module
 //   fourarc_housing(design);
 // Usage: As a function
-//   layers = fourarc_housing(design);  // [[z0, z1, outline, [hole, ...]], ...]
+//   layers = fourarc_housing(design);  // [[z0, z1, outline, holes, adds, cuts], ...]
 // Description:
-//   Blind tapped holes at both ends (the housing screws from under the motor mount, the cover
-//   screws from the top), and either a lip and seat for the 618xx bearing's outer ring or the
-//   lower half of the printed race's outer groove, built from 0.1 mm terraces.  The function
-//   gives the prisms in assembly orientation (z from the housing's bottom); the module prints
-//   it upside down, the bearing end on the bed.
+//   618xx: a thin skin round the bore with full-height bosses round the tapped holes (the housing
+//   screws from under the motor mount, the cover screws from the top, one boss for both when
+//   their counts agree), ribs under a thin top plate and a ring under the bearing's outer ring.
+//   The bearing's seat is in the end cover.  Printed race: a full tube with the lower half of the
+//   race's outer groove, built from 0.1 mm terraces.  Each layer's region is
+//   ((outline - holes) + adds) - cuts.  The function gives the prisms in assembly orientation
+//   (z from the housing's bottom); the module prints it upside down, the top plate on the bed,
+//   so nothing overhangs.
 // Arguments:
 //   design = from fourarc_design()
 // Example:
 //   fourarc_housing(fourarc_design());
 function fourarc_housing(d) =
     let (g = function (k) fourarc_get(d, k), lay = fourarc_layout(d), out = fourarc_output_stack(d, lay),
-         O = function (k) fourarc_get(out, k), fn = g("fn"), bearing = O("bearing"), race = O("race"),
-         outer = _fa_circle(2 * O("housing_r"), fn), bore = _fa_circle(2 * O("housing_bore"), fn),
-         bottom_holes = _fa_ring_holes(g("housing_bolts"), fourarc_get(lay, "housing_bolt_circle"), g("tap_hole"), 30),
-         top_holes = _fa_ring_holes(g("cover_bolts"), O("cover_bolt_circle"), g("tap_hole"), 0),
-         z_seat = (is_undef(bearing) ? O("z_bearing") : O("z_bearing") - _FA_LIP_THICKNESS) - O("z_housing"),
-         z_top = O("z_top") - O("z_housing"),
-         z_holes = z_top - max(_FA_THREAD_DEPTH, z_top - z_seat))
-    assert(min(z_seat, z_holes) >= _FA_THREAD_DEPTH + 1,
-           "cup_length: the housing tube is too short for its tapped holes; lengthen the cup")
-    let (tube = concat([[0, _FA_THREAD_DEPTH, outer, concat([bore], bottom_holes)]],
-                       z_holes < z_seat
-                           ? [[_FA_THREAD_DEPTH, z_holes, outer, [bore]], [z_holes, z_seat, outer, concat([bore], top_holes)]]
-                           : [[_FA_THREAD_DEPTH, z_seat, outer, [bore]]]),
-         seat = is_undef(bearing)
-             ? _fa_terraces(z_seat, z_top, function (z) _fa_race_radius(race, z + O("z_housing"), true), fn, outer,
-                            top_holes, false)
-             : [[z_seat, z_seat + _FA_LIP_THICKNESS, outer, concat([_fa_circle(2 * O("lip_r"), fn)], top_holes)],
-                [z_seat + _FA_LIP_THICKNESS, z_top, outer,
-                 concat([_fa_circle(fourarc_bearing_od(bearing) + 2 * g("bearing_fit"), fn)], top_holes)]])
-    concat(tube, seat);
+         O = function (k) fourarc_get(out, k), bearing = O("bearing"), z_top = O("z_top") - O("z_housing"))
+    is_undef(bearing) ? _fa_race_housing(d, lay, out)
+    : assert(z_top - _FA_THREAD_DEPTH >= _FA_THREAD_DEPTH + 1,
+             "cup_length: the housing tube is too short for its tapped holes; lengthen the cup")
+      let (plan = _fa_housing_plan(d, lay, out), h = z_top,
+           z_rib = min(max(O("z_diaphragm") + _FA_AXIAL_GAP - O("z_housing"), _FA_THREAD_DEPTH), h - _FA_LIP_THICKNESS),
+           edges = _fa_sort([0, _FA_THREAD_DEPTH, h - _FA_THREAD_DEPTH, z_rib, h - _FA_LIP_THICKNESS,
+                             h - _FA_PLATE_THICKNESS, h]))
+      [for (i = [0 : len(edges) - 2]) if (edges[i + 1] > edges[i])
+          concat([edges[i], edges[i + 1]], _fa_housing_layer(plan, 0.5 * (edges[i] + edges[i + 1]), h, z_rib))];
 
 module fourarc_housing(d) { _fa_draw_stack(fourarc_housing(d), upside_down = true); }
 
@@ -2175,9 +2167,10 @@ module fourarc_housing(d) { _fa_draw_stack(fourarc_housing(d), upside_down = tru
 // Usage: As a function
 //   layers = fourarc_output_flange(design);  // [[z0, z1, outline, [hole, ...]], ...]
 // Description:
-//   Disc on the bed with the diaphragm screws' tapped holes; the hub stands on a shoulder under
-//   the 618xx's inner ring (bore - 2 bearing_fit), or carries the printed race's inner groove
-//   (0.1 mm terraces).  Four tapped holes in the hub face take the load.
+//   Disc on the bed with the diaphragm screws' tapped holes, reaching 3 mm past them (the
+//   diaphragm outside stays free to flex); the hub stands on a shoulder under the 618xx's inner
+//   ring (bore - 2 bearing_fit) and is a tube 2 mm inside the load's four tapped holes in its
+//   face, or carries the printed race's inner groove (0.1 mm terraces).
 // Arguments:
 //   design = from fourarc_design()
 // Example:
@@ -2190,54 +2183,137 @@ function fourarc_output_flange(d) =
          disc_holes = _fa_ring_holes(g("output_bolts"), fourarc_get(lay, "bolt_circle"), g("tap_hole"), 0),
          load_holes = _fa_ring_holes(4, O("load_bolt_circle"), g("tap_hole"), 45),
          z0 = O("z_diaphragm"), z_top = O("z_hub_top") - z0, z_load = z_top - _FA_THREAD_DEPTH,
-         disc = [[0, t, _fa_circle(2 * O("flange_r"), fn), concat(centre, disc_holes)]])
+         disc = [[0, t, _fa_circle(2 * _fa_flange_disc_r(d, lay, out), fn), concat(centre, disc_holes)]])
     is_undef(bearing)
         ? let (hub_at = function (z) _fa_race_radius(race, z + z0, false))
           concat(disc, _fa_terraces(t, z_load, hub_at, fn, undef, centre, true),
                  _fa_terraces(z_load, z_top, hub_at, fn, undef, concat(centre, load_holes), true))
-        : let (hub = _fa_circle(fourarc_bearing_bore(bearing) - 2 * g("bearing_fit"), fn), z_sh = O("z_bearing") - z0)
+        : let (hub = _fa_circle(fourarc_bearing_bore(bearing) - 2 * g("bearing_fit"), fn), z_sh = O("z_bearing") - z0,
+               bore_r = max(0.5 * g("centre_hole"), 0.5 * O("load_bolt_circle") - 0.5 * g("tap_hole") - _FA_HUB_WEB),
+               bore = bore_r > 0.5 * g("centre_hole") ? [_fa_circle(2 * bore_r, fn)] : centre)
           assert(z_load > z_sh, "cover_thickness: the hub is too short for the load's tapped holes")
-          concat(disc, [[t, z_sh, _fa_circle(2 * O("shoulder_r"), fn), centre], [z_sh, z_load, hub, centre],
-                        [z_load, z_top, hub, concat(centre, load_holes)]]);
+          concat(disc, [[t, z_sh, _fa_circle(2 * O("shoulder_r"), fn), bore], [z_sh, z_load, hub, bore],
+                        [z_load, z_top, hub, concat(bore, load_holes)]]);
 
 module fourarc_output_flange(d) { _fa_draw_stack(fourarc_output_flange(d)); }
 
 // Function&Module: fourarc_end_cover()
-// Synopsis: The end cover on the housing top: clamps the 618xx's outer ring, or holds the race's upper half.
+// Synopsis: The end cover on the housing top: seats and clamps the 618xx's outer ring, or holds the race's upper half.
 // Usage: As a module
 //   fourarc_end_cover(design);
 // Usage: As a function
-//   layers = fourarc_end_cover(design);  // [[z0, z1, outline, [hole, ...]], ...]
+//   layers = fourarc_end_cover(design);  // [[z0, z1, outline, holes, adds, cuts], ...]
 // Description:
-//   618xx: an annular plate cover_thickness thick, bore lip_r, with the cover screws' clearance
-//   holes (housing_bolt_hole).  Printed race: the upper half of the outer groove in 0.1 mm
-//   terraces, printed upside down (the flat top on the bed).
+//   618xx: the outer ring's seat (OD + 2 bearing_fit, as deep as the ring is wide) under a
+//   cover_thickness clamp face (bore lip_r), in a ring with spokes out to bosses round the cover
+//   screws (housing_bolt_hole).  Printed race: the upper half of the outer groove in 0.1 mm
+//   terraces.  Both are printed upside down (the top face on the bed).
 // Arguments:
 //   design = from fourarc_design()
 // Example:
 //   fourarc_end_cover(fourarc_design());
 function fourarc_end_cover(d) =
     let (g = function (k) fourarc_get(d, k), out = fourarc_output_stack(d), O = function (k) fourarc_get(out, k),
-         fn = g("fn"), race = O("race"), outer = _fa_circle(2 * O("housing_r"), fn))
+         fn = g("fn"), race = O("race"), bearing = O("bearing"), outer = _fa_circle(2 * O("housing_r"), fn),
+         holes = _fa_ring_holes(g("cover_bolts"), O("cover_bolt_circle"), g("housing_bolt_hole"), _FA_COVER_BOLT_START))
     is_undef(race)
-        ? [[0, g("cover_thickness"), outer,
-            concat([_fa_circle(2 * O("lip_r"), fn)],
-                   _fa_ring_holes(g("cover_bolts"), O("cover_bolt_circle"), g("housing_bolt_hole"), 0, fn))]]
+        ? let (ring_r = 0.5 * fourarc_bearing_od(bearing) + g("bearing_fit") + _FA_SEAT_WALL, c = 0.5 * O("cover_bolt_circle"),
+               rb = _fa_boss_r(g("housing_bolt_hole"), c, O("housing_r"), 0.5 * _FA_M3_HEAD_D + _FA_MIN_HEAD_BEARING),
+               n = g("cover_bolts"),
+               adds = concat([for (k = [0 : n - 1]) _fa_spoke(_FA_COVER_BOLT_START + 360 * k / n, ring_r - 0.5 * _FA_SEAT_WALL, c, _FA_SPOKE_WIDTH)],
+                             _fa_ring_holes(n, O("cover_bolt_circle"), 2 * rb, _FA_COVER_BOLT_START)),
+               ring = _fa_circle(2 * ring_r, fn), w = fourarc_bearing_width(bearing))
+          [[0, w, ring, [], adds, concat([_fa_circle(fourarc_bearing_od(bearing) + 2 * g("bearing_fit"), fn)], holes)],
+           [w, w + g("cover_thickness"), ring, [], adds, concat([_fa_circle(2 * O("lip_r"), fn)], holes)]]
         : _fa_terraces(0, O("z_cover_top") - O("z_top"), function (z) _fa_race_radius(race, z + O("z_top"), true), fn,
-                       outer, _fa_ring_holes(g("cover_bolts"), O("cover_bolt_circle"), g("housing_bolt_hole"), 0), false);
+                       outer, holes, false);
 
-module fourarc_end_cover(d) {
-    _fa_draw_stack(fourarc_end_cover(d), upside_down = !is_undef(fourarc_get(fourarc_output_stack(d), "race")));
-}
+module fourarc_end_cover(d) { _fa_draw_stack(fourarc_end_cover(d), upside_down = true); }
 
 // -- output-side helpers (private)
 _FA_RING_SHOULDER = 1.5;   // housing lip / flange shoulder width under a bearing ring, mm
-_FA_LIP_THICKNESS = 2;     // housing lip under the bearing's outer ring, mm
+_FA_LIP_THICKNESS = 2;     // room over the flange disc for the housing's ring under the bearing's outer ring, mm
 _FA_AXIAL_GAP = 0.5;       // between the flange disc and the housing lip, mm
 _FA_HUB_PROUD = 3;         // hub face above the end cover, mm
 _FA_THREAD_DEPTH = 8;      // blind tapped holes, mm
 _FA_GROOVE_STEP = 0.1;     // terrace height of a printed race groove (a slicer's layer), mm
 _FA_RACE_LAND = 1;         // race material beyond the groove, axially, mm
+// the lightened output side, as generator/fourarc/parts/output.py (the loads each wall carries are explained there)
+_FA_TUBE_SKIN = 1.2;         // housing skin outside the bore, mm
+_FA_BOSS_WEB = 1.2;        // material round a hole in a boss, mm
+_FA_BOSS_SEGMENTS = 24;
+_FA_FLANGE_RIM = 3;        // flange disc past the diaphragm screws' holes, mm
+_FA_HUB_WEB = 2;           // hub inside the load's tapped holes, mm
+_FA_SEAT_WALL = 3;         // end cover ring round the bearing's outer ring, mm
+_FA_SPOKE_WIDTH = 4;       // end cover spokes, mm
+_FA_COVER_BOLT_START = 30; // the cover screws on the housing screws' angles, deg
+_FA_PLATE_THICKNESS = 1.2; // housing top plate outside the ring under the bearing, mm
+_FA_RIB_COUNT = 12;
+_FA_RIB_WIDTH = 2;
+_FA_RIB_STEP = 0.3;        // ribbed layers step in by this so that layer boundaries nest, mm
+_FA_RING_WIDTH = 3;        // ring under the bearing beyond the ribs' inner ends, mm
+
+// a boss round a hole: _FA_BOSS_WEB of material (at least `least`), inside the rim
+function _fa_boss_r(hole_d, centre_r, rim_r, least = 0) = min(max(0.5 * hole_d + _FA_BOSS_WEB, least), rim_r - centre_r);
+
+// a radial bar from radius r0 to r1 at angle a (deg), `width` wide
+function _fa_spoke(a, r0, r1, width) =
+    let (u = [cos(a), sin(a)], v = [-sin(a), cos(a)])
+    [r0 * u - 0.5 * width * v, r1 * u - 0.5 * width * v, r1 * u + 0.5 * width * v, r0 * u + 0.5 * width * v];
+
+// the flange disc's radius: _FA_FLANGE_RIM past the diaphragm screws' tapped holes, within the cup, outside the shoulder
+function _fa_flange_disc_r(d, lay, out) =
+    min(fourarc_get(out, "flange_r"), max(0.5 * fourarc_get(lay, "bolt_circle") + 0.5 * fourarc_get(d, "tap_hole") + _FA_FLANGE_RIM,
+                                          fourarc_get(out, "shoulder_r") + 1));
+
+// the 618xx housing's rings: [skin, bore, rib_bore, ring_bore, rib_inner, ring, lip, bosses, ribs, ring_ribs, bottom_taps, top_taps]
+function _fa_housing_plan(d, lay, out) =
+    let (g = function (k) fourarc_get(d, k), O = function (k) fourarc_get(out, k), fn = g("fn"),
+         hc = fourarc_get(lay, "housing_bolt_circle"), cc = O("cover_bolt_circle"),
+         rows = concat([for (k = [0 : g("housing_bolts") - 1]) let (a = 30 + 360 * k / g("housing_bolts"))
+                            [0.5 * hc * [cos(a), sin(a)], _fa_boss_r(g("tap_hole"), 0.5 * hc, O("housing_r"))]],
+                       [for (k = [0 : g("cover_bolts") - 1]) let (a = _FA_COVER_BOLT_START + 360 * k / g("cover_bolts"))
+                            [0.5 * cc * [cos(a), sin(a)], _fa_boss_r(g("tap_hole"), 0.5 * cc, O("housing_r"))]]),
+         // one boss where a housing screw and a cover screw share a place
+         bosses = [for (i = [0 : len(rows) - 1]) if (len([for (j = [0 : 1 : i - 1]) if (norm(rows[j][0] - rows[i][0]) < 1e-6) j]) == 0)
+                       let (same = [for (r = rows) if (norm(r[0] - rows[i][0]) < 1e-6) r[1]]) [rows[i][0], max(same)]],
+         reach = min([for (b = bosses) norm(b[0]) - b[1]]),
+         skin_r = max(O("housing_bore") + _FA_TUBE_SKIN, reach + 0.5),
+         rib_bore_r = O("housing_bore") - _FA_RIB_STEP,
+         rib_in = _fa_flange_disc_r(d, lay, out) + _FA_AXIAL_GAP,
+         angles = [for (k = [0 : _FA_RIB_COUNT - 1]) 360 * (k + 0.5) / _FA_RIB_COUNT])
+    [_fa_circle(2 * skin_r, fn), _fa_circle(2 * O("housing_bore"), fn), _fa_circle(2 * rib_bore_r, fn),
+     _fa_circle(2 * (rib_bore_r - _FA_RIB_STEP), fn), _fa_circle(2 * rib_in, fn), _fa_circle(2 * (rib_in + _FA_RING_WIDTH), fn),
+     _fa_circle(2 * O("lip_r"), fn),
+     [for (b = bosses) _fa_circle(2 * b[1], _FA_BOSS_SEGMENTS, b[0])],
+     [for (a = angles) _fa_spoke(a, rib_in - 1, rib_bore_r + 0.5, _FA_RIB_WIDTH)],
+     [for (a = angles) _fa_spoke(a, rib_in - 1, rib_bore_r + 0.5, _FA_RIB_WIDTH + 2 * _FA_RIB_STEP)],
+     _fa_ring_holes(g("housing_bolts"), hc, g("tap_hole"), 30), _fa_ring_holes(g("cover_bolts"), cc, g("tap_hole"), _FA_COVER_BOLT_START)];
+
+// [outline, holes, adds, cuts] of the 618xx housing's layer at height z (its top at h): plate, ring on ribs, ribs, skin
+function _fa_housing_layer(plan, z, h, z_rib) =
+    let (taps = concat(z < _FA_THREAD_DEPTH ? plan[10] : [], z > h - _FA_THREAD_DEPTH ? plan[11] : []))
+    z > h - _FA_PLATE_THICKNESS ? [plan[0], [], plan[7], concat([plan[6]], taps)]
+    : z > h - _FA_LIP_THICKNESS ? [plan[0], [plan[3]], concat(plan[7], plan[9], [plan[5]]), concat([plan[6]], taps)]
+    : z > z_rib ? [plan[0], [plan[2]], concat(plan[7], plan[8]), concat([plan[4]], taps)]
+    : [plan[0], [plan[1]], plan[7], taps];
+
+// the printed race's housing: a full tube with the lower half of the outer groove
+function _fa_race_housing(d, lay, out) =
+    let (g = function (k) fourarc_get(d, k), O = function (k) fourarc_get(out, k), fn = g("fn"), race = O("race"),
+         outer = _fa_circle(2 * O("housing_r"), fn), bore = _fa_circle(2 * O("housing_bore"), fn),
+         bottom_holes = _fa_ring_holes(g("housing_bolts"), fourarc_get(lay, "housing_bolt_circle"), g("tap_hole"), 30),
+         top_holes = _fa_ring_holes(g("cover_bolts"), O("cover_bolt_circle"), g("tap_hole"), _FA_COVER_BOLT_START),
+         z_seat = O("z_bearing") - O("z_housing"), z_top = O("z_top") - O("z_housing"),
+         z_holes = z_top - max(_FA_THREAD_DEPTH, z_top - z_seat))
+    assert(min(z_seat, z_holes) >= _FA_THREAD_DEPTH + 1,
+           "cup_length: the housing tube is too short for its tapped holes; lengthen the cup")
+    concat([[0, _FA_THREAD_DEPTH, outer, concat([bore], bottom_holes)]],
+           z_holes < z_seat
+               ? [[_FA_THREAD_DEPTH, z_holes, outer, [bore]], [z_holes, z_seat, outer, concat([bore], top_holes)]]
+               : [[_FA_THREAD_DEPTH, z_seat, outer, [bore]]],
+           _fa_terraces(z_seat, z_top, function (z) _fa_race_radius(race, z + O("z_housing"), true), fn, outer,
+                        top_holes, false));
 
 function _fa_race_hub_r(race) = 0.5 * fourarc_race_pitch_d(race) - 0.25 * fourarc_race_ball(race);
 function _fa_race_outer_r(race) = 0.5 * fourarc_race_pitch_d(race) + 0.25 * fourarc_race_ball(race);
@@ -2262,13 +2338,20 @@ function _fa_terraces(z0, z1, radius, fn, outline, holes, bore_is_outline) =
         let (i = starts[j], top = j + 1 < len(starts) ? e[starts[j + 1]] : e[n], ring = _fa_circle(2 * r[i], fn))
         bore_is_outline ? [e[i], top, ring, holes] : [e[i], top, outline, concat([ring], holes)]];
 
-// a prism stack as linear_extrudes (upside_down: mirrored in z about its middle, bottom kept on z = 0)
+// a prism stack as linear_extrudes (upside_down: mirrored in z about its middle, bottom kept on z = 0);
+// a layer [z0, z1, outline, holes, adds, cuts] is ((outline - holes) + adds) - cuts
 module _fa_draw_stack(layers, upside_down = false) {
     top = layers[len(layers) - 1][1];
     module stack() {
         for (q = layers) translate([0, 0, fourarc_layer_z0(q)])
             linear_extrude(height = fourarc_layer_z1(q) - fourarc_layer_z0(q), convexity = 10)
-                difference() { polygon(fourarc_layer_outline(q)); for (h = fourarc_layer_holes(q)) polygon(h); }
+                difference() {
+                    union() {
+                        difference() { polygon(fourarc_layer_outline(q)); for (h = fourarc_layer_holes(q)) polygon(h); }
+                        if (len(q) > 4) for (a = q[4]) polygon(a);
+                    }
+                    if (len(q) > 5) for (c = q[5]) polygon(c);
+                }
     }
     if (upside_down) translate([0, 0, top]) mirror([0, 0, 1]) stack(); else stack();
 }

@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 from .geometry.design import ASSEMBLED_TOLERANCE, Design
 from . import sequence
 from .parts import bom, drive
+from .parts.output import COVER_BOLT_START
 
 COLLISION_MM3 = 1e-3
 NUDGE = 0.05
@@ -113,7 +114,7 @@ def _screw_sites(design: Design, lay: drive.Layout) -> dict[str, tuple[list[tupl
     nema = 0.5 * drive.NEMA17_BOLT_SQUARE
     return {
         "housing": (ring(p.housing_bolts, lay.housing_bolt_circle, 30.0), 0.0, +1.0),
-        "end cover": (ring(p.cover_bolts, out.cover_bolt_circle, 0.0), out.z_cover_top, -1.0),
+        "end cover": (ring(p.cover_bolts, out.cover_bolt_circle, COVER_BOLT_START), out.z_cover_top, -1.0),
         "output flange": (ring(p.output_bolts, lay.bolt_circle, 0.0), out.z_diaphragm - p.diaphragm, +1.0),
         "motor": ([(sx * nema, sy * nema) for sx in (-1, 1) for sy in (-1, 1)], p.mount_thickness, -1.0),
     }

@@ -334,5 +334,5 @@ def placements(design: Design, lay: Layout) -> dict[str, tuple[tuple[float, floa
         "flex_spline": ((0.0, 0.0, lay.band_z + lay.cup_length), True),
         "housing": ((0.0, 0.0, out.z_top), True),
         "output_flange": ((0.0, 0.0, out.z_diaphragm), False),
-        "end_cover": ((0.0, 0.0, out.z_cover_top), True) if out.race else ((0.0, 0.0, out.z_top), False),
+        "end_cover": ((0.0, 0.0, out.z_cover_top), True),  # both covers print upside down
     }
