@@ -62,7 +62,7 @@ def test_both_ends_of_every_slider_render_as_predicted(built, tmp_path):
                 pred = measure.predict(csg.with_values(part, {var.name: end}), design.params.fn)
                 assert mesh.volume == pytest.approx(pred.volume, rel=1e-4), (part.name, var.name, end)
                 checked += 1
-    assert checked >= 12  # circular spline 2, motor mount 3, end cover 1 variables, two ends each
+    assert checked >= 10  # circular spline 2, motor mount 3 variables, two ends each (the end cover is baked)
 
 
 def test_two_sliders_moved_together_stop_at_their_shared_guard(built, tmp_path):

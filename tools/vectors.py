@@ -117,6 +117,8 @@ REFUSALS: tuple[tuple[dict[str, Any], str], ...] = (
     ({"tooth": "involute", "output_bearing": "bb6", "centre_hole": 30.0, "output_bolt_circle": 40.0}, "hub groove"),
     ({"tooth": "involute", "band_width": 30.0, "diaphragm": 1.0, "cup_length": 33.0, "flange_thickness": 2.0},
      "too short for its tapped holes"),
+    ({"tooth": "involute", "band_width": 30.0, "diaphragm": 1.0, "cup_length": 33.0, "flange_thickness": 2.0,
+      "output_bearing": "bb6"}, "too short for its tapped holes"),
 )
 
 

@@ -80,15 +80,16 @@ def steps(design: Design, lay: drive.Layout) -> tuple[Step, ...]:
         Step("", ("screws:housing",), FROM_BELOW),
     ]
     if out.bearing:
-        seq.append(Step(f"Press the {out.bearing.name} bearing into the housing's seat and onto the flange's hub, "
-                        "from the top, until it sits on the shoulder.", bearing))
+        seq.append(Step(f"Press the {out.bearing.name} bearing onto the flange's hub, from the top, until it sits "
+                        "on the shoulder and on the housing's top plate.", bearing))
     else:
         # the hub's groove overhangs the balls: each goes down outside it, onto the housing's half groove,
         # then rolls inward into the hub's groove, a move along no single axis (direction 0, not swept)
         seq.append(Step("Set the balls one by one on the housing's half groove and roll each inward into the "
                         "hub's groove; grease them.", ("balls",), 0))
     seq += [
-        Step(f"End cover: {screw('end cover')}.", ("end_cover", "screws:end cover")),
+        Step(f"End cover over the bearing's outer ring (its seat is in the cover): {screw('end cover')}."
+             if out.bearing else f"End cover: {screw('end cover')}.", ("end_cover", "screws:end cover")),
         Step(f"Turn the motor shaft by hand: the output turns 1/{p.zf / (p.zc - p.zf):g} of a turn the other way.",
              (), 0),
     ]
