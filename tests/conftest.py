@@ -3,6 +3,7 @@
 import os
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, settings
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -16,3 +17,30 @@ settings.register_profile("ci", max_examples=200, derandomize=True, deadline=Non
 settings.register_profile("slow", max_examples=3000, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile("slow" if os.environ.get("FOURARC_SLOW") else "ci")
+
+
+# -- rendered STLs, shared: each example's parts are generated and rendered by OpenSCAD once per session
+_RENDERED: dict = {}
+
+
+def rendered_parts(stem: str, folder: Path) -> dict:
+    """``{part name: trimesh}`` of example ``stem``'s parts, rendered (tests/stl.py render_stl) into
+    ``folder`` on first use and cached for the session."""
+    if stem not in _RENDERED:
+        from fourarc.build import generate_files
+        from fourarc.geometry.design import Design
+        from fourarc.params.config import resolve
+        from fourarc.parts import drive
+        from stl import render_stl
+
+        design = Design(resolve(ROOT / "examples" / f"{stem}.toml"))
+        for fname, text in generate_files(design, stem).items():
+            (folder / fname).write_text(text)
+        _RENDERED[stem] = {name: render_stl(folder / f"{name}.scad", folder) for name in drive.PART_NAMES}
+    return _RENDERED[stem]
+
+
+@pytest.fixture(scope="session")
+def example_stls(tmp_path_factory):
+    """``example_stls(stem)``: that example's rendered parts (:func:`rendered_parts`)."""
+    return lambda stem: rendered_parts(stem, tmp_path_factory.mktemp(f"stl-{stem}"))

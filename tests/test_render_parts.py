@@ -28,7 +28,7 @@ def _cases():
 
 
 @pytest.mark.parametrize("name,inputs", list(_cases()), ids=[n for n, _ in _cases()])
-def test_parts_render_watertight_and_as_predicted(name, inputs, tmp_path):
+def test_parts_render_watertight_and_as_predicted(name, inputs, tmp_path, example_stls):
     design = Design(inputs())
     files = generate_files(design, name)
     for fname, text in files.items():
@@ -36,8 +36,10 @@ def test_parts_render_watertight_and_as_predicted(name, inputs, tmp_path):
         assert "include <" not in text and "use <" not in text
     _, parts = drive.build_parts(design)
     fn = design.inputs["fn"]
+    # an example's STLs are rendered once per session (conftest.rendered_parts, shared with test_overhangs)
+    shared = example_stls(name) if name in {p.stem for p in EXAMPLES} else None
     for part in parts:
-        mesh = render_stl(tmp_path / f"{part.name}.scad", tmp_path)
+        mesh = shared[part.name] if shared else render_stl(tmp_path / f"{part.name}.scad", tmp_path)
         assert mesh.is_watertight, part.name
         assert mesh.is_winding_consistent, part.name
         assert mesh.body_count == 1, part.name
