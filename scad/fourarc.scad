@@ -2170,7 +2170,7 @@ module fourarc_housing(d) { _fa_draw_stack(fourarc_housing(d), upside_down = tru
 //   Disc on the bed with the diaphragm screws' tapped holes, reaching 3 mm past them (the
 //   diaphragm outside stays free to flex); the hub stands on a shoulder under the 618xx's inner
 //   ring (bore - 2 bearing_fit) and is a tube 2 mm inside the load's four tapped holes in its
-//   face, or carries the printed race's inner groove (0.1 mm terraces).
+//   face (its bore through the disc too), or carries the printed race's inner groove (0.1 mm terraces).
 // Arguments:
 //   design = from fourarc_design()
 // Example:
@@ -2192,7 +2192,8 @@ function fourarc_output_flange(d) =
                bore_r = max(0.5 * g("centre_hole"), 0.5 * O("load_bolt_circle") - 0.5 * g("tap_hole") - _FA_HUB_WEB),
                bore = bore_r > 0.5 * g("centre_hole") ? [_fa_circle(2 * bore_r, fn)] : centre)
           assert(z_load > z_sh, "cover_thickness: the hub is too short for the load's tapped holes")
-          concat(disc, [[t, z_sh, _fa_circle(2 * O("shoulder_r"), fn), bore], [z_sh, z_load, hub, bore],
+          // the hub's bore runs through the disc too (a wider centre hole)
+          concat([[0, t, disc[0][2], concat(bore, disc_holes)]], [[t, z_sh, _fa_circle(2 * O("shoulder_r"), fn), bore], [z_sh, z_load, hub, bore],
                         [z_load, z_top, hub, concat(bore, load_holes)]]);
 
 module fourarc_output_flange(d) { _fa_draw_stack(fourarc_output_flange(d)); }

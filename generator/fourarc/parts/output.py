@@ -421,7 +421,7 @@ def output_flange(design: Design, lay, out: OutputStack) -> csg.Part:
     diaphragm screws (tapped into it, from inside the cup) to the hub, so it reaches only
     FLANGE_RIM past their holes: the diaphragm outside it stays free to flex, as a cup's
     should. The 618xx hub is a tube: HUB_WEB inside the load's four tapped holes in its face,
-    its wall under the bearing's inner ring; its bore opens upward (nothing overhangs).
+    its wall under the bearing's inner ring; its bore runs through the disc (nothing overhangs).
     """
     p = design.params
     fn = p.fn
@@ -432,11 +432,15 @@ def output_flange(design: Design, lay, out: OutputStack) -> csg.Part:
     z0 = out.z_diaphragm
     z_top = out.z_hub_top - z0
     disc_r = flange_disc_radius(design, lay, out)
-    layers = [csg.Prism(0.0, t, csg.circle_points(2.0 * disc_r, fn), (*centre, *disc_holes))]
     if out.bearing:
-        hub = csg.circle_points(out.bearing.bore - 2.0 * p.bearing_fit, fn)
         bore_r = hub_bore_radius(design, out)
         bore = (csg.circle_points(2.0 * bore_r, fn),) if bore_r > 0.5 * p.centre_hole else centre
+    else:
+        bore = centre
+    # the 618xx hub's bore runs through the disc too (a wider centre hole)
+    layers = [csg.Prism(0.0, t, csg.circle_points(2.0 * disc_r, fn), (*bore, *disc_holes))]
+    if out.bearing:
+        hub = csg.circle_points(out.bearing.bore - 2.0 * p.bearing_fit, fn)
         z_sh = out.z_bearing - z0
         if z_top - THREAD_DEPTH <= z_sh:
             raise ParamError("cover_thickness", "the hub is too short for the load's tapped holes")
