@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from . import EnvironmentFault, add_design_options
+from . import EnvironmentFault, add_design_options, inputs_from
 from .build import add_strict_option, output_folders, prepare_design
 
 
@@ -21,7 +21,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..files import write_files
+    from ..geometry.design import Design
     from ..parts.drive import PART_NAMES
+    from ..parts.printing import part_material, profile_ini
     from ..render import RenderError, export, openscad_command
 
     root = Path(args.build_dir)
@@ -30,12 +32,15 @@ def run(args: argparse.Namespace) -> int:
     except RenderError as err:
         raise EnvironmentFault(str(err)) from None
     name, files = prepare_design(args)
-    meshes = frozenset(f"{part}.{args.format}" for part in PART_NAMES)
+    # beside each mesh its PrusaSlicer profile (the README's printing table, as data)
+    meshes = frozenset(f"{part}.{ext}" for part in PART_NAMES for ext in (args.format, "ini"))
     scad_dir, out_dir = root / "scad" / name, root / args.format / name
     # both folders are built whole beside the old ones and swapped in together at the end: a failure,
     # a full disk or Ctrl-C leaves the previous scad and mesh sets of this design as they were
     with output_folders({scad_dir: frozenset(files), out_dir: meshes}) as (scad_stage, mesh_stage):
         write_files(scad_stage, files)
+        material = Design(inputs_from(args)[0]).params.material
+        write_files(mesh_stage, {f"{part}.ini": profile_ini(part, part_material(part, material)) for part in PART_NAMES})
         total_size, total_time = 0, 0.0
         for k, part in enumerate(PART_NAMES, 1):
             print(f"[{k}/{len(PART_NAMES)}] {name}/{part} ...", end=" ", flush=True)
