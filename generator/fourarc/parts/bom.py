@@ -8,13 +8,12 @@ from dataclasses import dataclass
 
 from ..geometry.design import Design
 from ..params.schema import ParamError
-from . import drive, measure
+from . import drive, measure, printing
 from .limits import HEAD_SEAT_MAX_MM, M3_HEAD, MIN_HEAD_BEARING  # noqa: F401 - their home; check.py reads them here
 from ..params.bearings import BEARINGS_618
 from .output import MIN_ENGAGEMENT, THREAD_DEPTH, cover_thread_depth
 
-#: g/cm^3 of solid printed material.
-DENSITY = {"petg": 1.27, "pla": 1.24, "nylon": 1.14, "tpu": 1.21}
+DENSITY = printing.DENSITY  # g/cm^3; its home is the print settings' table
 #: Stocked lengths of M3 socket-head and grub screws (ISO 4762 / ISO 4026), mm.
 M3_LENGTHS = (3, 4, 5, 6, 8, 10, 12, 14, 16, 18, 20, 22, 25, 30, 35, 40, 45, 50)
 #: Thread depth of a NEMA 17 motor's M3 holes (typical 4.5 mm).
@@ -60,6 +59,8 @@ class Bom:
     printed: tuple[PrintedPart, ...]
     screws: tuple[Screw, ...]
     bought: tuple[Bought, ...]
+    #: hours and grams of each printed part with its shipped settings (:mod:`fourarc.parts.printing`)
+    print_estimate: tuple[printing.PartEstimate, ...] = ()
 
 
 def screw_length(role: str, clamp: float, thread: float) -> float:
@@ -122,7 +123,7 @@ def bill_of_materials(design: Design) -> Bom:
     out = lay.output
     printed = []
     for part in parts:
-        material = p.material if part.name == "flex_spline" else "petg"
+        material = printing.part_material(part.name, p.material)
         volume = measure.predict(part, p.fn).volume / 1000.0
         printed.append(PrintedPart(part.name, material, volume, volume * DENSITY[material]))
     if out.bearing:
@@ -143,4 +144,4 @@ def bill_of_materials(design: Design) -> Bom:
                          f"shaft at least {shaft_reach:.0f} mm long from the mounting face"))
     if p.bearing == "printed":
         bought.append(Bought("grease (PTFE or silicone)", 1, "between cam and flex spline"))
-    return Bom(tuple(printed), screws(design, lay), tuple(bought))
+    return Bom(tuple(printed), screws(design, lay), tuple(bought), printing.drive_estimate(parts, p.fn, p.material))
