@@ -13,7 +13,8 @@ PIP     := $(PY) -m pip install -q --disable-pip-version-check
 DESIGN  ?=
 FORMAT  ?= stl
 
-.PHONY: all print examples test test-slow step bench images generate readme golden scad clean openscad gmsh-libs web test-web
+.PHONY: all print examples test test-slow step bench images generate readme golden scad clean openscad gmsh-libs web test-web \
+        prusa-slicer slice
 
 all: print
 
@@ -50,11 +51,11 @@ print: $(RUN) openscad
 examples: $(RUN) openscad
 	@for f in examples/*.toml; do $(FOURARC) print --config $$f --format $(FORMAT) || exit 1; done
 
-test: $(DEV) openscad
+test: $(DEV) openscad prusa-slicer
 	$(PY) -m pytest
 	@$(MAKE) --no-print-directory test-web
 
-test-slow: $(DEV) openscad
+test-slow: $(DEV) openscad prusa-slicer
 	FOURARC_SLOW=1 FOURARC_SWEEP=300 $(PY) -m pytest
 	@FOURARC_SLOW=1 $(MAKE) --no-print-directory test-web
 
@@ -75,6 +76,15 @@ test-web: $(DEV) openscad
 	@sh tools/ensure-web
 	@if [ -f build/web-skip ]; then echo "fourarc: web tests SKIPPED: $$(cat build/web-skip)" >&2; else \
 	  FOURARC_OPENSCAD=$(WASM_OPENSCAD) $(PY) -m pytest -q $(WASM_SUITE) && (cd web && node --test test/); fi
+
+# -- print estimate vs PrusaSlicer 2.5 (Debian `prusa-slicer`, apt-get as root): every part of DESIGN
+# sliced with the profiles `fourarc print` ships beside its STLs (build/stl/<design>/<part>.ini)
+prusa-slicer:
+	@sh tools/ensure-prusa-slicer
+
+slice: $(RUN) openscad prusa-slicer
+	$(FOURARC) print $(if $(DESIGN),--config "$(DESIGN)") --format stl
+	$(PY) tools/slice.py $(if $(DESIGN),--config "$(DESIGN)")
 
 # STEP files of the cross-checked build123d solids, in build/step/<design>/
 step: $(DEV) openscad
