@@ -163,3 +163,41 @@ def test_prusaslicer_agrees_on_the_end_cover(tmp_path):
     e = printing.print_estimate(printing.solid_of_part(part, design.params.fn), printing.SETTINGS["end_cover"], 1.27)
     assert e.hours == pytest.approx(sliced.hours, rel=TIME_TOL)
     assert e.grams == pytest.approx(sliced.grams, rel=MASS_TOL)
+
+
+def test_print_ships_profiles_and_3mf_settings(tmp_path, capsys):
+    """`fourarc print --format 3mf` writes <part>.ini beside each 3MF and PrusaSlicer's configs inside it."""
+    import zipfile
+
+    from fourarc.render import SLIC3R_MODEL, SLIC3R_PROJECT
+
+    assert main(["print", "--format", "3mf", "--build-dir", str(tmp_path)]) == 0
+    folder = next((tmp_path / "3mf").iterdir())
+    for part in drive.PART_NAMES:
+        s = printing.SETTINGS[part]
+        assert f"layer_height = {s.layer_height:g}\n" in (folder / f"{part}.ini").read_text()
+        with zipfile.ZipFile(folder / f"{part}.3mf") as z:
+            project, model = z.read(SLIC3R_PROJECT).decode(), z.read(SLIC3R_MODEL).decode()
+            triangles = z.read("3D/3dmodel.model").decode().count("<triangle ")
+        assert f"; perimeters = {s.perimeters}\n" in project and f"; fill_pattern = {s.pattern}\n" in project
+        assert f'key="fill_density" value="{round(100 * s.infill)}%"' in model
+        assert f'lastid="{triangles - 1}"' in model
+
+
+def test_prusaslicer_reads_the_3mf_settings(tmp_path):
+    """Sliced without --load, the 3MF gives what the STL gives with its .ini (PrusaSlicer reads them)."""
+    from fourarc.build import generate_files
+    from fourarc.render import embed_slicer_settings, export
+
+    design = Design(validate({}))
+    for name, text in generate_files(design, "default").items():
+        (tmp_path / name).write_text(text)
+    scad = tmp_path / "end_cover.scad"
+    stl, mf = export(scad, tmp_path / "end_cover.stl").path, export(scad, tmp_path / "end_cover.3mf", "3mf").path
+    embed_slicer_settings(mf, "end_cover", printing.profile("end_cover", "petg"),
+                          printing.object_settings("end_cover", "petg"))
+    ini = tmp_path / "end_cover.ini"
+    ini.write_text(printing.profile_ini("end_cover", "petg"))
+    with_ini, alone = slice_part(stl, ini), slice_part(mf)
+    assert alone.hours == pytest.approx(with_ini.hours, rel=0.01)
+    assert alone.grams == pytest.approx(with_ini.grams, rel=0.01)

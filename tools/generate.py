@@ -6,8 +6,9 @@
                                  (on purpose only, after a change meant to move the geometry)
 
 The files, each formatted by one function of the package or of tools/:
-- README.md's parameter table (fourarc.emit.tables.params_markdown) and assembly steps
-  (fourarc.sequence.readme_steps, the order `fourarc check` verifies);
+- README.md's parameter table (fourarc.emit.tables.params_markdown), assembly steps
+  (fourarc.sequence.readme_steps, the order `fourarc check` verifies) and printing table
+  (fourarc.parts.printing.SETTINGS with the default design's estimate);
 - scad/harmonic_drive.scad and .json, the schema block of scad/fourarc.scad and web/controls.json
   (fourarc.emit.customizer.generated_files);
 - generator/fourarc/params/fields.py, the typed parameter record (fourarc.emit.fields);
@@ -47,7 +48,26 @@ def readme_with_table(text: str) -> str:
 
     design = Design(validate({}))
     text = _replace_block(text, "params", params_markdown())
+    text = _replace_block(text, "printing", printing_markdown(design))
     return _replace_block(text, "assembly", numbered_markdown(readme_steps(design, layout(design))))
+
+
+def printing_markdown(design) -> str:  # noqa: ANN001 - Design
+    """README's printing table: fourarc.parts.printing.SETTINGS and the default design's estimate."""
+    from fourarc.parts.drive import build_parts
+    from fourarc.parts.printing import drive_estimate
+
+    rows = ["| part | material | layer (first) | walls | top/bottom | infill | line | estimate | why |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    estimates = drive_estimate(build_parts(design)[1], design.params.fn, design.params.material)
+    for e in estimates:
+        s = e.settings
+        rows.append(f"| {e.name.replace('_', ' ')} | {e.material.upper()} | {s.layer_height:g} ({s.first_layer_height:g}) mm "
+                    f"| {s.perimeters} | {s.top_layers}/{s.bottom_layers} | {100 * s.infill:.0f} % {s.pattern} "
+                    f"| {s.width:g} mm | {e.estimate.hours:.1f} h, {e.estimate.grams:.0f} g | {s.why} |")
+    hours, grams = sum(e.estimate.hours for e in estimates), sum(e.estimate.grams for e in estimates)
+    rows.append(f"| **total** | | | | | | | **{hours:.1f} h, {grams:.0f} g** | |")
+    return "\n".join(rows) + "\n"
 
 
 def _read(path: Path) -> str:

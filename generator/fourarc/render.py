@@ -108,3 +108,36 @@ def png(scad: Path, out: Path, size: tuple[int, int] = (800, 600), camera: str |
               *(["--render"] if full_render else []), *defs, *extra, "-o", str(tmp), str(scad.resolve())],
              out.stem, timeout)
     return RenderResult(out, time.perf_counter() - start, out.stat().st_size)
+
+
+#: The 3MF entries PrusaSlicer (2.4+) reads: the project's print settings, and per-object settings.
+SLIC3R_PROJECT, SLIC3R_MODEL = "Metadata/Slic3r_PE.config", "Metadata/Slic3r_PE_model.config"
+
+
+def embed_slicer_settings(path: Path, name: str, project: dict[str, str], per_object: dict[str, str]) -> None:
+    """Add PrusaSlicer's settings to a one-object 3MF that OpenSCAD wrote (it writes none): the whole
+    profile as the project's config, and ``per_object`` on the object (kept when the 3MF is added
+    to another project). The archive is rewritten through a temporary sibling, entries dated 1980."""
+    import re
+    import zipfile
+    from xml.sax.saxutils import quoteattr
+
+    with zipfile.ZipFile(path) as src:
+        entries = [(info.filename, src.read(info)) for info in src.infolist()
+                   if info.filename not in (SLIC3R_PROJECT, SLIC3R_MODEL)]
+    model = dict(entries).get("3D/3dmodel.model", b"").decode("utf-8")
+    objects = re.findall(r'<object id="(\d+)"', model)
+    if len(objects) != 1:
+        raise RenderError(f"{name}: expected one object in the 3MF, found {len(objects)}")
+    triangles = model.count("<triangle ")
+    config = "".join(f"; {k} = {v}\n" for k, v in project.items())
+    meta = "".join(f'  <metadata type="object" key={quoteattr(k)} value={quoteattr(v)}/>\n'
+                   for k, v in {"name": name, **per_object}.items())
+    model_config = (f'<?xml version="1.0" encoding="UTF-8"?>\n<config>\n <object id="{objects[0]}" instances_count="1">\n'
+                    f'{meta}  <volume firstid="0" lastid="{triangles - 1}">\n'
+                    f'   <metadata type="volume" key="name" value={quoteattr(name)}/>\n'
+                    f'   <metadata type="volume" key="volume_type" value="ModelPart"/>\n  </volume>\n </object>\n</config>\n')
+    with staged(path) as tmp:
+        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as dst:
+            for filename, data in [*entries, (SLIC3R_PROJECT, config.encode()), (SLIC3R_MODEL, model_config.encode())]:
+                dst.writestr(zipfile.ZipInfo(filename, (1980, 1, 1, 0, 0, 0)), data, zipfile.ZIP_DEFLATED)

@@ -23,8 +23,8 @@ def run(args: argparse.Namespace) -> int:
     from ..files import write_files
     from ..geometry.design import Design
     from ..parts.drive import PART_NAMES
-    from ..parts.printing import part_material, profile_ini
-    from ..render import RenderError, export, openscad_command
+    from ..parts.printing import object_settings, part_material, profile, profile_ini
+    from ..render import RenderError, embed_slicer_settings, export, openscad_command
 
     root = Path(args.build_dir)
     try:
@@ -46,6 +46,9 @@ def run(args: argparse.Namespace) -> int:
             print(f"[{k}/{len(PART_NAMES)}] {name}/{part} ...", end=" ", flush=True)
             try:
                 res = export(scad_stage / f"{part}.scad", mesh_stage / f"{part}.{args.format}", args.format)
+                if args.format == "3mf":  # PrusaSlicer reads its settings from the 3MF itself
+                    kind = part_material(part, material)
+                    embed_slicer_settings(res.path, part, profile(part, kind), object_settings(part, kind))
             except RenderError as err:
                 print("failed")
                 raise EnvironmentFault(f"part {part}: {err}") from None

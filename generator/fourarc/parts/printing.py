@@ -264,6 +264,18 @@ def profile(part: str, material: str, machine: Machine = MACHINE) -> dict[str, s
     }
 
 
+#: The settings PrusaSlicer takes per object (a 3MF object's own settings).
+OBJECT_KEYS = ("layer_height", "perimeters", "top_solid_layers", "bottom_solid_layers", "fill_density", "fill_pattern",
+               "perimeter_extrusion_width", "external_perimeter_extrusion_width", "infill_extrusion_width",
+               "solid_infill_extrusion_width", "top_infill_extrusion_width")
+
+
+def object_settings(part: str, material: str) -> dict[str, str]:
+    """The part's :func:`profile` entries that PrusaSlicer keeps per object (:data:`OBJECT_KEYS`)."""
+    full = profile(part, material)
+    return {k: full[k] for k in OBJECT_KEYS}
+
+
 def profile_ini(part: str, material: str, machine: Machine = MACHINE) -> str:
     """The ``.ini`` text of :func:`profile`, loadable with ``prusa-slicer --load``."""
     s = SETTINGS[part]
