@@ -155,7 +155,7 @@ def test_print_3mf(tmp_path, capsys):
     import zipfile
 
     assert main(["print", "--build-dir", str(tmp_path), "--format", "3mf"]) == 0
-    files = sorted((tmp_path / "3mf" / "robot_joint_40").iterdir())
+    files = sorted((tmp_path / "3mf" / "robot_joint_40").glob("*.3mf"))  # beside each its <part>.ini
     assert [f.stem for f in files] == sorted(PARTS)
     for f in files:
         with zipfile.ZipFile(f) as z:  # a 3MF is a zip package with a 3D model part

@@ -18,8 +18,9 @@ from fourarc.params.schema import validate
 from fourarc.parts import drive, printing
 from fourarc.slicer import parse_duration, parse_gcode, slice_part
 
-#: The agreement the README states (worst part of examples/*.toml, `tools/slice.py --fit`).
-TIME_TOL, MASS_TOL = 0.12, 0.07
+#: The agreement the README states (worst part of examples/*.toml: 6.2 % and 6.4 % fitted, 7.3 % and 6.5 %
+#: with each design left out of the fit).
+TIME_TOL, MASS_TOL = 0.08, 0.07
 
 
 def box(a: float, b: float, c: float) -> printing.Solid:
@@ -49,6 +50,23 @@ def test_solid_of_a_sloped_face_splits_its_area_by_the_normal():
     assert s.area_up == pytest.approx(math.pi * 100.0, rel=1e-3)  # the slope's projection on the bed
     assert s.area_side == pytest.approx(math.pi * 10.0 * 10.0, rel=1e-3)  # its projection on the vertical (pi r h)
     assert printing.solid_from_mesh(wedge.vertices, wedge.faces).volume == pytest.approx(500.0)
+
+
+def test_turning_of_a_cylinder_is_two_pi_per_mm_and_teeth_cost_time():
+    cyl = trimesh.creation.cylinder(20.0, 10.0, sections=360)
+    s = printing.solid_from_mesh(cyl.vertices, cyl.faces)
+    assert s.turning == pytest.approx(2 * math.pi * 10.0, rel=1e-9)
+    # a 40-tooth star of the same height turns far more; each radian costs turn_seconds per wall line
+    a = np.linspace(0, 2 * math.pi, 240, endpoint=False)
+    r = 20.0 + 1.0 * (np.arange(240) % 6 < 3)
+    star = trimesh.creation.extrude_polygon(__import__("shapely").Polygon(np.c_[r * np.cos(a), r * np.sin(a)]), 10.0)
+    t = printing.solid_from_mesh(star.vertices, star.faces)
+    assert t.turning > 10 * s.turning
+    st = settings()
+    extra = (printing.print_estimate(dataclasses.replace(s, turning=t.turning), st, 1.27).hours
+             - printing.print_estimate(s, st, 1.27).hours) * 3600
+    assert extra == pytest.approx((t.turning - s.turning) / st.layer_height * st.perimeters * printing.RATES.turn_seconds)
+    assert extra > 0
 
 
 def test_solid_cube_at_full_infill_weighs_volume_times_density():
@@ -95,7 +113,8 @@ def test_flow_limit_caps_the_speed():
     slow = printing.print_estimate(part, s, 1.27, machine=dataclasses.replace(printing.MACHINE, max_flow=1.0))
     assert slow.grams == fast.grams
     extruded = (slow.walls_cm3 + slow.solid_cm3 + slow.sparse_cm3) * 1000.0
-    assert slow.hours * 3600 == pytest.approx(extruded / 1.0 + slow.layers * printing.RATES.layer_seconds)
+    r = printing.RATES
+    assert slow.hours * 3600 == pytest.approx(extruded / 1.0 + slow.layers * r.layer_seconds + slow.turns * r.turn_seconds)
 
 
 def test_every_part_has_settings_and_a_profile():
@@ -126,7 +145,7 @@ def test_predicted_solid_matches_the_rendered_stl(tmp_path):
         mesh = render_stl(scad, tmp_path)
         rendered = printing.solid_from_mesh(mesh.vertices, mesh.faces)
         predicted = printing.solid_of_part(part, design.params.fn)
-        for field in ("volume", "area_up", "area_down", "area_side", "height"):
+        for field in ("volume", "area_up", "area_down", "area_side", "height", "turning"):
             assert getattr(predicted, field) == pytest.approx(getattr(rendered, field), rel=2e-3), (part.name, field)
 
 

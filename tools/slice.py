@@ -73,24 +73,24 @@ def table(rows: list[Row], rates: printing.Rates = printing.RATES) -> tuple[str,
 
 
 def fit(rows: list[Row]) -> printing.Rates:
-    """Least squares in relative error: 1/speeds and seconds per layer from the times, the sparse
-    factor from the masses (walls and solid layers taken as the model computes them)."""
-    unit = printing.Rates(1.0, 1.0, 1.0, 0.0, 1.0)
-    a, b, ga, gb = [], [], [], []
+    """Least squares in relative error: 1/speeds, seconds per layer and per radian of turning from
+    the times (non-negative), the sparse factor from the masses (walls and solid layers taken as
+    the model computes them)."""
+    from scipy.optimize import nnls
+
+    unit = printing.Rates(1.0, 1.0, 1.0, 0.0, 0.0, 1.0)
+    a, ga, gb = [], [], []
     for r in rows:
         e = printing.print_estimate(r.solid, r.settings, r.density, unit, printing.Machine(max_flow=1e9))
-        line = r.settings.width * r.settings.layer_height
-        t = r.sliced.hours * 3600.0
-        a.append(np.array([e.walls_cm3 * 1e3 / line, e.solid_cm3 * 1e3 / line, e.sparse_cm3 * 1e3 / line, e.layers]) / t)
-        b.append(1.0)
+        line = printing.line_area(r.settings)
+        a.append(np.array([*(1e3 * v / line for v in e.by_speed()), e.layers, e.turns]) / (r.sliced.hours * 3600.0))
         if e.sparse_cm3 > 0:
             ga.append(r.density * e.sparse_cm3 / r.sliced.grams)
             gb.append((r.sliced.grams - r.density * (e.walls_cm3 + e.solid_cm3)) / r.sliced.grams)
-    from scipy.optimize import nnls
-
-    x, _ = nnls(np.array(a), np.array(b))
+    x, _ = nnls(np.array(a), np.ones(len(a)))
     k = float(np.dot(ga, gb) / np.dot(ga, ga))
-    return printing.Rates(*(round(float(v), n) for v, n in ((1 / x[0], 1), (1 / x[1], 1), (1 / x[2], 1), (x[3], 2), (k, 3))))
+    speeds = [round(1.0 / float(v), 1) if v > 0 else float("inf") for v in x[:3]]
+    return printing.Rates(*speeds, round(float(x[3]), 2), round(float(x[4]), 4), round(k, 3))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -7,6 +7,7 @@ which ``fourarc print`` ships beside each STL and embeds in each 3MF.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -70,7 +71,7 @@ SETTINGS: Mapping[str, PrintSettings] = MappingProxyType({
     "wave_generator": PrintSettings(0.2, 0.2, 4, 5, 4, 0.40, "gyroid", 0.45,
                                     "the cam carries the bearing's preload: 4 walls, 40 % infill"),
     "flex_spline": PrintSettings(0.15, 0.2, 2, 5, 4, 1.00, "rectilinear", 0.51,
-                                 "0.51 mm lines make the 1 mm wall exactly 2 walls; the diaphragm is solid"),
+                                 "PETG or nylon (PLA fatigues); 0.51 mm lines make the 1 mm wall 2 walls; solid diaphragm"),
     "circular_spline": PrintSettings(0.15, 0.2, 4, 5, 4, 0.40, "gyroid", 0.45,
                                      "fine layers for the teeth; the tooth band lies inside the 4 walls"),
     "motor_mount": PrintSettings(0.25, 0.2, 3, 4, 3, 0.15, "gyroid", 0.45,
@@ -95,7 +96,9 @@ def part_material(part: str, flex_material: str) -> str:
 class Solid:
     """What the estimate reads of a part: volume (mm^3); surface areas (mm^2) projected on the bed
     facing up and facing down, and on the vertical (the walls); height (mm); bed footprint
-    ((xmin, ymin), (xmax, ymax)) in mm."""
+    ((xmin, ymin), (xmax, ymax)) in mm; ``turning``: the walls' outline turning, summed over the
+    height (mm x rad: a cylinder of height H turns 2 pi H, a toothed ring far more), where every
+    wall line brakes and speeds up again."""
 
     volume: float
     area_up: float
@@ -103,6 +106,7 @@ class Solid:
     area_side: float
     height: float
     footprint: tuple[tuple[float, float], tuple[float, float]]
+    turning: float = 0.0
 
 
 def solid_from_mesh(vertices: NDArray, faces: NDArray) -> Solid:
@@ -114,9 +118,41 @@ def solid_from_mesh(vertices: NDArray, faces: NDArray) -> Solid:
     nz = np.divide(cross[:, 2], 2.0 * area, out=np.zeros_like(area), where=area > 0)
     volume = float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() / 6.0)
     lo, hi = tri.reshape(-1, 3).min(axis=0), tri.reshape(-1, 3).max(axis=0)
+    normals = np.divide(cross, 2.0 * area[:, None], out=np.zeros_like(cross), where=area[:, None] > 0)
     return Solid(volume, float(np.sum(area * np.clip(nz, 0.0, None))), float(np.sum(area * np.clip(-nz, 0.0, None))),
                  float(np.sum(area * np.sqrt(np.clip(1.0 - nz * nz, 0.0, None)))), float(hi[2] - lo[2]),
-                 ((float(lo[0]), float(lo[1])), (float(hi[0]), float(hi[1]))))
+                 ((float(lo[0]), float(lo[1])), (float(hi[0]), float(hi[1]))),
+                 _mesh_turning(np.asarray(vertices, dtype=float), np.asarray(faces), normals))
+
+
+def _mesh_turning(vertices: NDArray, faces: NDArray, normals: NDArray) -> float:
+    """Sum over the edges between two wall faces (|n_z| < 0.5) of the angle between their normals
+    (rad) times the edge's z-extent (mm); each edge shared by exactly two faces (a closed mesh)."""
+    edges = np.sort(np.stack([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]], axis=1).reshape(-1, 2), axis=1)
+    owner = np.repeat(np.arange(len(faces)), 3)
+    order = np.lexsort((edges[:, 1], edges[:, 0]))
+    e, f = edges[order], owner[order]
+    pair = np.flatnonzero(np.all(e[1:] == e[:-1], axis=1))
+    a, b, edge = f[pair], f[pair + 1], e[pair]
+    wall = (np.abs(normals[a, 2]) < 0.5) & (np.abs(normals[b, 2]) < 0.5)
+    angle = np.arctan2(np.linalg.norm(np.cross(normals[a], normals[b]), axis=1),
+                       np.einsum("ij,ij->i", normals[a], normals[b]))
+    dz = np.abs(vertices[edge[:, 0], 2] - vertices[edge[:, 1], 2])
+    return float(np.sum((angle * dz)[wall]))
+
+
+def _section_turning(section, height: float) -> float:
+    """Turning of an extrusion: its section's rings' summed absolute turning angle (rad) x height."""
+    import shapely
+
+    total = 0.0
+    for poly in shapely.get_parts(section):
+        for ring in (poly.exterior, *poly.interiors):
+            p = np.asarray(ring.coords)[:-1]
+            d1, d2 = p - np.roll(p, 1, axis=0), np.roll(p, -1, axis=0) - p
+            total += float(np.sum(np.abs(np.arctan2(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0],
+                                                    np.einsum("ij,ij->i", d1, d2)))))
+    return total * height
 
 
 def solid_of_part(part: csg.Part, fn: int) -> Solid:
@@ -129,7 +165,7 @@ def solid_of_part(part: csg.Part, fn: int) -> Solid:
     pred = measure.predict(part, fn)
     h = pred.bbox_max[2] - pred.bbox_min[2]
     return Solid(pred.volume, section.area, section.area, section.length * h, h,
-                 (pred.bbox_min[:2], pred.bbox_max[:2]))
+                 (pred.bbox_min[:2], pred.bbox_max[:2]), _section_turning(section, h))
 
 
 # -- the estimate ----------------------------------------------------------------------------------
@@ -137,28 +173,31 @@ def solid_of_part(part: csg.Part, fn: int) -> Solid:
 @dataclass(frozen=True)
 class Rates:
     """The estimate's fitted constants (``tools/slice.py --fit`` against PrusaSlicer 2.5 with the
-    shipped profiles): effective speeds in mm/s of the line laid down for walls, solid layers and
-    sparse infill (acceleration and short moves make them slower than the profile's), seconds
-    per layer (layer change, travel, retraction), and the sparse infill's extruded fraction per
-    unit of infill density."""
+    shipped profiles): effective speeds in mm/s of the line laid down for walls, solid layers (and
+    100 % infill, which PrusaSlicer lays as solid) and sparse infill (acceleration and short moves
+    make them slower than the profile's); seconds per layer (layer change, travel); seconds per
+    radian a wall line turns (braking into curves: teeth); the sparse infill's extruded fraction
+    per unit of density."""
 
     wall_speed: float
     solid_speed: float
     sparse_speed: float
     layer_seconds: float
+    turn_seconds: float
     sparse_factor: float
 
 
-#: Fitted 2026-12-16 on the 21 parts of examples/*.toml (`tools/slice.py --fit examples/*.toml`): every part's
-#: time within 11.3 % and mass within 6.4 % of PrusaSlicer 2.5; the layer term fitted to zero (PrusaSlicer's
-#: layer changes are short next to its accelerations, which the speeds absorb).
-RATES = Rates(wall_speed=29.5, solid_speed=38.4, sparse_speed=26.3, layer_seconds=0.0, sparse_factor=1.004)
+#: Fitted 2026-12-16 on the 21 parts of examples/*.toml (`tools/slice.py --fit examples/*.toml`); the
+#: layer term fitted to zero (PrusaSlicer's layer changes are short beside its accelerations).
+RATES = Rates(wall_speed=34.7, solid_speed=44.0, sparse_speed=29.3, layer_seconds=0.0, turn_seconds=0.0152,
+              sparse_factor=1.004)
 
 
 @dataclass(frozen=True)
 class Estimate:
-    """Print time (h) and filament (g) of one part, and the split of the extruded volume
-    (cm^3) into walls, solid layers and sparse infill."""
+    """Print time (h) and filament (g) of one part, its layer count, and the split of the extruded
+    volume (cm^3) into walls, solid layers and infill (``infill_solid``: laid as solid, at 100 %);
+    ``turns``: radians the wall lines turn in all (every perimeter, every layer)."""
 
     hours: float
     grams: float
@@ -166,6 +205,13 @@ class Estimate:
     walls_cm3: float
     solid_cm3: float
     sparse_cm3: float
+    infill_solid: bool
+    turns: float
+
+    def by_speed(self) -> tuple[float, float, float]:
+        """Volumes (cm^3) laid at the wall, solid and sparse speeds of :class:`Rates`."""
+        solid = self.solid_cm3 + (self.sparse_cm3 if self.infill_solid else 0.0)
+        return (self.walls_cm3, solid, 0.0 if self.infill_solid else self.sparse_cm3)
 
 
 def layer_count(height: float, s: PrintSettings) -> int:
@@ -173,37 +219,40 @@ def layer_count(height: float, s: PrintSettings) -> int:
     return 1 + max(0, math.ceil((height - s.first_layer_height) / s.layer_height - 1e-6))
 
 
+def line_area(s: PrintSettings) -> float:
+    """Cross-section (mm^2) of one extruded line: spacing d = w - h(1 - pi/4) times h (PrusaSlicer's flow)."""
+    return (s.width - s.layer_height * (1.0 - 0.25 * math.pi)) * s.layer_height
+
+
 def print_estimate(solid: Solid, s: PrintSettings, density: float, rates: Rates = RATES,
                    machine: Machine = MACHINE) -> Estimate:
     """Hours and grams to print ``solid`` with settings ``s`` in a material of ``density`` g/cm^3.
 
-    The model, volumes in mm^3, w the line width, h the layer height, spacing d = w - h(1 - pi/4)
-    (PrusaSlicer's line spacing):
+    The model, volumes in mm^3, w the line width, h the layer height, d = w - h(1 - pi/4) the line
+    spacing (PrusaSlicer's; a line's cross-section is d x h):
 
     - walls: side area x perimeters x d, at most the volume (a wall thinner than its perimeters
       is all perimeter);
     - solid layers: up area x top layers x h + down area x bottom layers x h, at most what the
       walls leave;
-    - sparse infill: ``sparse_factor`` x infill x the rest;
-    - grams = density x (walls + solid + sparse);
-    - time: each volume laid as lines of w x h at its effective speed (``rates``), no faster than
-      ``machine.max_flow`` mm^3/s, plus ``layer_seconds`` per layer.
+    - infill: ``sparse_factor`` x infill x the rest (laid as solid at 100 %);
+    - grams = density x (walls + solid + infill);
+    - hours: each volume laid as lines of d x h at its effective speed (``rates``), no faster than
+      ``machine.max_flow`` mm^3/s; plus ``turn_seconds`` per radian of wall line turning
+      (turning / h x perimeters) and ``layer_seconds`` per layer.
     """
-    h, w = s.layer_height, s.width
-    spacing = w - h * (1.0 - 0.25 * math.pi)
-    walls = min(solid.volume, solid.area_side * s.perimeters * spacing)
+    h = s.layer_height
+    line = line_area(s)
+    walls = min(solid.volume, solid.area_side * s.perimeters * line / h)
     caps = min(solid.volume - walls, (solid.area_up * s.top_layers + solid.area_down * s.bottom_layers) * h)
     sparse = rates.sparse_factor * s.infill * max(0.0, solid.volume - walls - caps)
-    line = w * h
-
-    def seconds(volume: float, speed: float) -> float:
-        return volume / min(speed * line, machine.max_flow)
-
     layers = layer_count(solid.height, s)
-    t = (seconds(walls, rates.wall_speed) + seconds(caps, rates.solid_speed) + seconds(sparse, rates.sparse_speed)
-         + layers * rates.layer_seconds)
-    return Estimate(t / 3600.0, density * (walls + caps + sparse) / 1000.0, layers,
-                    walls / 1000.0, caps / 1000.0, sparse / 1000.0)
+    turns = solid.turning / h * s.perimeters
+    e = Estimate(0.0, density * (walls + caps + sparse) / 1000.0, layers, walls / 1000.0, caps / 1000.0,
+                 sparse / 1000.0, s.infill >= 1.0, turns)
+    speeds = (rates.wall_speed, rates.solid_speed, rates.sparse_speed)
+    t = sum(1000.0 * v / min(speed * line, machine.max_flow) for v, speed in zip(e.by_speed(), speeds))
+    return dataclasses.replace(e, hours=(t + turns * rates.turn_seconds + layers * rates.layer_seconds) / 3600.0)
 
 
 @dataclass(frozen=True)
