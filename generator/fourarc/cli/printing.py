@@ -23,7 +23,7 @@ def run(args: argparse.Namespace) -> int:
     from ..files import write_files
     from ..geometry.design import Design
     from ..parts.drive import PART_NAMES
-    from ..parts.printing import object_settings, part_material, profile, profile_ini
+    from ..parts.printing import machine_for, object_settings, part_material, profile, profile_ini
     from ..render import RenderError, embed_slicer_settings, export, openscad_command
 
     root = Path(args.build_dir)
@@ -39,8 +39,11 @@ def run(args: argparse.Namespace) -> int:
     # a full disk or Ctrl-C leaves the previous scad and mesh sets of this design as they were
     with output_folders({scad_dir: frozenset(files), out_dir: meshes}) as (scad_stage, mesh_stage):
         write_files(scad_stage, files)
-        material = Design(inputs_from(args)[0]).params.material
-        write_files(mesh_stage, {f"{part}.ini": profile_ini(part, part_material(part, material)) for part in PART_NAMES})
+        params = Design(inputs_from(args)[0]).params
+        machine = machine_for(params.bed_size)
+        material = params.material
+        write_files(mesh_stage, {f"{part}.ini": profile_ini(part, part_material(part, material), machine)
+                                 for part in PART_NAMES})
         total_size, total_time = 0, 0.0
         for k, part in enumerate(PART_NAMES, 1):
             print(f"[{k}/{len(PART_NAMES)}] {name}/{part} ...", end=" ", flush=True)
@@ -48,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
                 res = export(scad_stage / f"{part}.scad", mesh_stage / f"{part}.{args.format}", args.format)
                 if args.format == "3mf":  # PrusaSlicer reads its settings from the 3MF itself
                     kind = part_material(part, material)
-                    embed_slicer_settings(res.path, part, profile(part, kind), object_settings(part, kind))
+                    embed_slicer_settings(res.path, part, profile(part, kind, machine), object_settings(part, kind))
             except RenderError as err:
                 print("failed")
                 raise EnvironmentFault(f"part {part}: {err}") from None

@@ -47,6 +47,11 @@ class Machine:
 MACHINE = Machine()
 
 
+def machine_for(bed_size: float) -> Machine:
+    """:data:`MACHINE` with the design's ``bed_size`` (mm, the bed's side and the build height)."""
+    return dataclasses.replace(MACHINE, bed_mm=float(bed_size))
+
+
 @dataclass(frozen=True)
 class PrintSettings:
     """How one part is sliced. Lengths in mm; ``infill`` is the sparse-infill fraction (0..1);
