@@ -122,9 +122,12 @@ def embed_slicer_settings(path: Path, name: str, project: dict[str, str], per_ob
     import zipfile
     from xml.sax.saxutils import quoteattr
 
-    with zipfile.ZipFile(path) as src:
-        entries = [(info.filename, src.read(info)) for info in src.infolist()
-                   if info.filename not in (SLIC3R_PROJECT, SLIC3R_MODEL)]
+    try:
+        with zipfile.ZipFile(path) as src:
+            entries = [(info.filename, src.read(info)) for info in src.infolist()
+                       if info.filename not in (SLIC3R_PROJECT, SLIC3R_MODEL)]
+    except (zipfile.BadZipFile, OSError) as err:
+        raise RenderError(f"{name}: OpenSCAD's 3MF cannot be read as a zip: {err}") from None
     model = dict(entries).get("3D/3dmodel.model", b"").decode("utf-8")
     objects = re.findall(r'<object id="(\d+)"', model)
     if len(objects) != 1:

@@ -55,9 +55,10 @@ def run(args: argparse.Namespace) -> int:
             except RenderError as err:
                 print("failed")
                 raise EnvironmentFault(f"part {part}: {err}") from None
-            total_size += res.size
+            size = res.path.stat().st_size  # a 3MF grew by its settings
+            total_size += size
             total_time += res.seconds
-            print(f"{res.seconds:.2f} s, {res.size / 1024:.0f} KiB")
+            print(f"{res.seconds:.2f} s, {size / 1024:.0f} KiB")
     print(f"{name}: {len(PART_NAMES)} parts, {total_size / 1024:.0f} KiB in {out_dir} "
           f"(OpenSCAD {total_time:.2f} s)")
     return 0
