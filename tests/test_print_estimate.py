@@ -18,7 +18,7 @@ from fourarc.params.schema import validate
 from fourarc.parts import drive, printing
 from fourarc.slicer import parse_duration, parse_gcode, slice_part
 
-#: The agreement the README states (worst part of examples/*.toml: 6.2 % and 6.4 % fitted, 7.3 % and 6.5 %
+#: The agreement the README states (worst part of examples/*.toml: 5.0 % and 6.6 % fitted, 5.9 % and 6.6 %
 #: with each design left out of the fit).
 TIME_TOL, MASS_TOL = 0.08, 0.07
 

@@ -77,8 +77,9 @@ SETTINGS: Mapping[str, PrintSettings] = MappingProxyType({
                                     "the cam carries the bearing's preload: 4 walls, 40 % infill"),
     "flex_spline": PrintSettings(0.15, 0.2, 2, 5, 4, 1.00, "rectilinear", 0.51,
                                  "PETG or nylon (PLA fatigues); 0.51 mm lines make the 1 mm wall 2 walls; solid diaphragm"),
-    "circular_spline": PrintSettings(0.15, 0.2, 4, 5, 4, 0.40, "gyroid", 0.45,
-                                     "fine layers for the teeth; the tooth band lies inside the 4 walls"),
+    "circular_spline": PrintSettings(0.2, 0.2, 4, 5, 4, 0.40, "gyroid", 0.45,
+                                     "its teeth are upright prisms, which layer height does not shape; "
+                                     "they lie inside the 4 walls"),
     "motor_mount": PrintSettings(0.25, 0.2, 3, 4, 3, 0.15, "gyroid", 0.45,
                                  "a bolted plate, not in the stiffness chain"),
     "housing": PrintSettings(0.25, 0.2, 3, 4, 3, 0.15, "gyroid", 0.45,
@@ -194,8 +195,8 @@ class Rates:
 
 #: Fitted 2026-12-16 on the 21 parts of examples/*.toml (`tools/slice.py --fit examples/*.toml`); the
 #: layer term fitted to zero (PrusaSlicer's layer changes are short beside its accelerations).
-RATES = Rates(wall_speed=34.7, solid_speed=44.0, sparse_speed=29.3, layer_seconds=0.0, turn_seconds=0.0152,
-              sparse_factor=1.004)
+RATES = Rates(wall_speed=34.8, solid_speed=43.9, sparse_speed=29.3, layer_seconds=0.0, turn_seconds=0.0158,
+              sparse_factor=0.998)
 
 
 @dataclass(frozen=True)
