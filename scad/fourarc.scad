@@ -55,6 +55,9 @@ _FOURARC_SCHEMA = [
     ["h", "float", 1.5, 0, 20, [], undef],
     ["wall", "float", 1, 0.3, 10, [], undef],
     ["clearance", "float", 0.15, 0, 1, [], undef],
+    ["flank_clearance", "float", -1, 0, 1, [], -1],
+    ["tip_clearance", "float", -1, 0, 1, [], -1],
+    ["preload", "float", 0, 0, 0.5, [], undef],
     ["cam_fit", "float", 0, -0.1, 0.5, [], undef],
     ["tip_radius", "float", 0.2, 0, 1, [], undef],
     ["root_fillet", "float", 0.2, 0, 1, [], undef],
@@ -1138,6 +1141,34 @@ function fourarc_get(design, name) =
 function fourarc_design_cam(d) =
     fourarc_cam(fourarc_get(d, "df"), fourarc_get(d, "zc"), fourarc_get(d, "zf"), fourarc_get(d, "lambda"));
 
+// Function: fourarc_wave_cam()
+// Synopsis: The printed wave generator's four-arc line: the design cam's construction with delta + 2 preload.
+// Usage:
+//   cam = fourarc_wave_cam(design);
+// Description:
+//   Eqs (8), (9), (5) with delta + 2 preload: still pi df long (eq 10), its long-axis
+//   radius R + delta/2 + preload (eq 6).  The circular spline stays cut for
+//   fourarc_design_cam(); at preload = 0 the two are equal (geometry/design.py wave_cam).
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   echo(fourarc_wave_cam(fourarc_design()));
+function fourarc_wave_cam(d) =
+    let (df = fourarc_get(d, "df"), p = fourarc_get(d, "preload"),
+         delta = fourarc_delta(df, fourarc_get(d, "zc"), fourarc_get(d, "zf"), fourarc_get(d, "lambda")) + 2 * p,
+         E = delta / (2 - _FA_SQRT2), R0 = 0.5 * (df - (1 + _FA_SQRT2) * delta))
+    p == 0 ? fourarc_design_cam(d) : [R0, R0 + _FA_SQRT2 * E, E];
+
+// Function: fourarc_flank_clearance()
+// Synopsis: The resolved flank and tip clearances [flank, tip], mm: each unset one is `clearance`.
+// Usage:
+//   c = fourarc_flank_clearance(design);
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   echo(fourarc_flank_clearance(fourarc_design()));
+function fourarc_flank_clearance(d) = [_fa_get_or(d, "flank_clearance", "clearance"), _fa_get_or(d, "tip_clearance", "clearance")];
+
 // Function: fourarc_design_mt()
 // Synopsis: The equivalent module mt of a design, mm (eq 19).
 // Usage:
@@ -1485,7 +1516,7 @@ function fourarc_layout(d) =
            str("output_bolt_circle: bolt holes reach the centre hole (", bolt_circle, " mm)"))
     assert(bolts == 0 || PI * bolt_circle / bolts >= bolt_hole + 1,
            str("output_bolts: ", bolts, " holes of ", bolt_hole, " mm do not fit on a ", bolt_circle, " mm circle"))
-    let (root_cs = cs_root + g("clearance"), inner = fourarc_cam_R1(cam) + t - fourarc_cam_E(cam))
+    let (root_cs = cs_root + max(fourarc_flank_clearance(d)), inner = fourarc_cam_R1(cam) + t - fourarc_cam_E(cam))
     assert(g("housing_bolt_hole") <= g("housing_wall") - 1,
            str("housing_bolt_hole: ", g("housing_bolt_hole"), " mm does not fit in a ", g("housing_wall"), " mm housing wall"))
     assert(0.5 * g("shaft_diameter") + g("shaft_fit") <= inner - 3,
@@ -1555,7 +1586,7 @@ function fourarc_rim_thickness(d) =
 // Example:
 //   echo(fourarc_bending_strain(fourarc_design()));
 function fourarc_bending_strain(d) =
-    let (cam = fourarc_design_cam(d), R = 0.5 * (fourarc_cam_R0(cam) + fourarc_cam_R1(cam)), half = 0.5 * fourarc_rim_thickness(d),
+    let (cam = fourarc_wave_cam(d), R = 0.5 * (fourarc_cam_R0(cam) + fourarc_cam_R1(cam)), half = 0.5 * fourarc_rim_thickness(d),
          k = search([fourarc_get(d, "material")], _FOURARC_STRAIN_LIMITS)[0])
     [half * abs(1 / fourarc_cam_R0(cam) - 1 / R), half * abs(1 / fourarc_cam_R1(cam) - 1 / R), _FOURARC_STRAIN_LIMITS[k][1]];
 
@@ -1632,7 +1663,7 @@ module fourarc_wave_generator(d) {
     fn = fourarc_get(d, "fn");
     printed = fourarc_get(d, "bearing") == "printed";
     fit = printed ? fourarc_get(d, "cam_fit") : 0;
-    nominal = fourarc_cam_outline(fourarc_design_cam(d), fourarc_get(lay, "cam_offset") + fit, _FA_CAM_SEGMENTS);
+    nominal = fourarc_cam_outline(fourarc_wave_cam(d), fourarc_get(lay, "cam_offset") + fit, _FA_CAM_SEGMENTS);
     bw = fourarc_get(d, "band_width");
     screw = fourarc_get(d, "set_screw");
     difference() {
@@ -1709,7 +1740,10 @@ module fourarc_flex_spline(d) {
 // Description:
 //   The nominal toothed bore (fourarc_circular_outline(); for tooth =
 //   "conjugate" the flex tooth's envelope, fourarc_conjugate_bore()) grows by
-//   the whole `clearance` (round offset); the flex band stays nominal.  A
+//   flank_clearance (round offset); the flex band stays nominal.  When
+//   tip_clearance is larger, the tips are cut on a circle tip_clearance from the
+//   flex root land and the spaces beyond r_root - 0.25 mt are opened by
+//   tip_clearance (geometry/outlines.py printed_circular_outline).  A
 //   closing by tip_radius (grow, then shrink) then rounds the bore's concave
 //   corners, which are the ring's tooth tips.  One linear_extrude,
 //   head_clearance + band_width tall; 2-D booleans only.
@@ -1721,11 +1755,21 @@ module fourarc_circular_spline(d) {
     lay = fourarc_layout(d);
     fn = fourarc_get(d, "fn");
     n = fourarc_get(d, "housing_bolts");
+    c = fourarc_flank_clearance(d);
+    zc = fourarc_get(d, "zc");
+    radii = _fa_tip_root_radii(d);
     linear_extrude(height = fourarc_get(d, "head_clearance") + fourarc_get(d, "band_width"), convexity = 10)
         difference() {
             circle(d = fourarc_get(lay, "housing_d"), $fn = fn);
             offset(r = -fourarc_get(d, "tip_radius"), $fn = fn) offset(r = fourarc_get(d, "tip_radius"), $fn = fn)
-                offset(r = fourarc_get(d, "clearance"), $fn = fn) fourarc_circular_outline(d);
+                offset(r = c[0], $fn = fn) fourarc_circular_outline(d);
+            if (c[1] > c[0]) {  // tips and roots opened further (outlines.printed_circular_outline)
+                polygon(_fa_zone_circle(radii[0] + c[1], zc));
+                difference() {
+                    offset(r = c[1], $fn = fn) fourarc_circular_outline(d);
+                    polygon(_fa_zone_circle(radii[1] - _FA_ROOT_ZONE_MODULES * fourarc_design_mt(d), zc));
+                }
+            }
             for (i = [0 : n - 1]) rotate(30 + i * 360 / n) translate([0.5 * fourarc_get(lay, "housing_bolt_circle"), 0])
                 circle(d = fourarc_get(d, "housing_bolt_hole"), $fn = fn);
         }
@@ -1853,6 +1897,15 @@ function _fa_sum(v, i = 0, acc = 0) = i >= len(v) ? acc : _fa_sum(v, i + 1, acc 
 
 function _fa_reverse(v) = [for (i = [len(v) - 1 : -1 : 0]) v[i]];
 
+// tip_clearance's circles: 4 Zc vertices, one on every tooth and space axis (outlines.zone_circle)
+function _fa_zone_circle(r, zc) = [for (i = [0 : 4 * zc - 1]) r * [cos(90 * i / zc), sin(90 * i / zc)]];
+// the ring's nominal tip and root radii tip_clearance opens (outlines.tip_and_root_radii)
+function _fa_tip_root_radii(d) =
+    fourarc_get(d, "tooth") == "conjugate"
+        ? let (cam = fourarc_design_cam(d), ft = fourarc_flex_tooth(d), axis = fourarc_cam_E(cam))
+          [axis + fourarc_tooth_low(ft), axis + fourarc_tooth_high(ft)]
+        : let (cs = fourarc_circular_space(d)) [fourarc_tooth_low(cs), fourarc_tooth_high(cs)];
+_FA_ROOT_ZONE_MODULES = 0.25;  // outlines.ROOT_ZONE_MODULES
 // the flex tooth form: `tooth`, or `flex_tooth` when the circular spline is conjugate (as the Python Design)
 function _fa_flex_form(d) = let (t = fourarc_get(d, "tooth")) t == "conjugate" ? fourarc_get(d, "flex_tooth") : t;
 
@@ -2055,6 +2108,8 @@ function _fa_check_rules(d) =
     assert(zc - zf <= 4, str("zc: zc - zf = ", zc - zf, ": a two-lobe drive takes 2 or 4 (more deforms the flex spline by several modules)"))
     assert(lam * zc / zf > 1, str("lambda: lambda * zc / zf = ", lam * zc / zf, " must exceed 1 (no radial deformation otherwise, eq 3)"))
     assert(R0 > 0.1 * df / 2, str("lambda: the deformation delta = ", delta, " mm is too large for df (arc radius R0 = ", R0, " mm, eq 9)"))
+    let (c = fourarc_flank_clearance(d))
+    assert(c[1] >= c[0], str("tip_clearance: ", c[1], " mm is below flank_clearance = ", c[0], " mm (the flank offset opens tips and roots by at least that much)"))
     d;
 
 

@@ -55,8 +55,14 @@ h = 1.5; // [0:0.05:20]
 /* [Print] */
 // flex-spline wall thickness under the teeth (neutral line mid-wall) [mm]
 wall = 1; // [0.3:0.05:10]
-// tooth clearance: the circular spline's bore grows by this much [mm]
+// tooth clearance: the circular spline's bore grows by this much (shorthand for flank_clearance and tip_clearance; an explicit one wins) [mm]
 clearance = 0.15; // [0:0.01:1]
+// normal offset of the circular spline's working flanks (sets the backlash; unset: clearance) [mm] (-1 = unset)
+flank_clearance = -1; // [-1:0.01:1]
+// radial gap at the circular spline's tips and roots, at least flank_clearance (unset: clearance) [mm] (-1 = unset)
+tip_clearance = -1; // [-1:0.01:1]
+// extra radial reach of the printed cam at the long axis beyond delta/2 (the four-arc cam of delta + 2 preload; changes only the wave generator) [mm]
+preload = 0; // [0:0.01:0.5]
 // radial clearance of the flex bore on the printed cam (0: perimeter-matched, run on grease; each 0.01 mm costs about 0.01 mm of long-axis reach) [mm]
 cam_fit = 0; // [-0.1:0.01:0.5]
 // radius of every tooth tip corner, both splines (a 0.4 mm nozzle rounds convex corners to about 0.2 mm anyway) [mm]
@@ -170,6 +176,9 @@ design = fourarc_design([
     ["h", h],
     ["wall", wall],
     ["clearance", clearance],
+    ["flank_clearance", flank_clearance],
+    ["tip_clearance", tip_clearance],
+    ["preload", preload],
     ["cam_fit", cam_fit],
     ["tip_radius", tip_radius],
     ["root_fillet", root_fillet],

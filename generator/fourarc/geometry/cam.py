@@ -82,12 +82,16 @@ class FourArcCam:
 
 
 def four_arc_cam(df: float, zc: int, zf: int, lam: float) -> FourArcCam:
-    """Four-arc neutral line of a design, in closed form.
+    """Four-arc neutral line of a design, in closed form (delta of eq 3, then :func:`four_arc_cam_of_delta`)."""
+    return four_arc_cam_of_delta(df, deformation(df, zc, zf, lam))
+
+
+def four_arc_cam_of_delta(df: float, delta: float) -> FourArcCam:
+    """Four-arc neutral line of length pi df and diametral deformation delta (mm), in closed form.
 
     E = delta / (2 - sqrt 2) (eq 8); R0 = [df - (1 + sqrt 2) delta] / 2 (eq 9,
     exact: the paper's eq 18 rounds 1 + sqrt 2 to 2.414); R1 = R0 + sqrt(2) E (eq 5).
     """
-    delta = deformation(df, zc, zf, lam)
     E = delta / (2.0 - SQRT2)
     R0 = 0.5 * (df - (1.0 + SQRT2) * delta)
     R1 = R0 + SQRT2 * E

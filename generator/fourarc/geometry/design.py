@@ -44,6 +44,20 @@ class Design:
         p = self.params
         return cam_mod.four_arc_cam(p.df, p.zc, p.zf, p.lambda_)
 
+    @cached_property
+    def wave_cam(self) -> FourArcCam:
+        """The printed wave generator's line: the four-arc cam of delta + 2 preload, mm.
+
+        Preload p keeps the paper's construction: eqs (8), (9) and (5) with delta + 2p,
+        so the line is still pi df long (eq 10) and its long-axis radius is
+        R + delta/2 + p (eq 6); the printed cam is its offset to the cam surface.
+        The circular spline is cut for the design cam (:attr:`cam`); at p = 0 this is it.
+        """
+        p = self.params
+        if p.preload == 0.0:
+            return self.cam
+        return cam_mod.four_arc_cam_of_delta(p.df, self.delta + 2.0 * p.preload)
+
     @property
     def delta(self) -> float:
         p = self.params
@@ -71,8 +85,8 @@ class Design:
     def assembled(self) -> fits_mod.AssembledLine:
         """The flex spline's neutral line on its wave generator, from the fits (:mod:`fourarc.geometry.fits`)."""
         p = self.params
-        fits = fits_mod.wave_generator_fits(self.cam, p.df, p.wall, p.bearing, p.cam_fit)
-        return fits_mod.assembled_line(self.cam, fits)
+        fits = fits_mod.wave_generator_fits(self.wave_cam, p.df, p.wall, p.bearing, p.cam_fit)
+        return fits_mod.assembled_line(self.wave_cam, fits)
 
     # -- teeth ----------------------------------------------------------------
     @property
@@ -172,7 +186,7 @@ class Design:
         kp = kin.kinematic_pitch(cam, zc, Zt)
         sin_len = cam_mod.sinusoid_perimeter(p.df, self.delta)
         radial_diff, radial_at = cam_mod.max_radial_difference(cam, p.df, self.delta)
-        strain = kin.bending_strain(cam, self.rim_thickness, p.material)
+        strain = kin.bending_strain(self.wave_cam, self.rim_thickness, p.material)  # the printed cam bends it
         eq24 = kin.eq24_eccentricity(self.mt, zc, Zt)
         out: dict[str, Any] = {
             "i": cam_mod.ratio_i(zc, zf),

@@ -64,23 +64,67 @@ def circular_outline(design: Design) -> NDArray:
     return teeth_mod.drop_repeats(ring)
 
 
+#: Depth of the circular spline's root zone, in modules: beyond r_root - this the bore is opened by
+#: tip_clearance instead of flank_clearance (ISO 53's bottom clearance c = 0.25 m, below the working depth).
+ROOT_ZONE_MODULES = 0.25
+
+
+def tip_and_root_radii(design: Design) -> tuple[float, float]:
+    """The nominal radii (mm) of the circular spline's tips and roots that ``tip_clearance`` opens.
+
+    Tip: the flex root land's radius at the long axis, R0 + E + (flex root above
+    the neutral line) (eq 6), which for a conjugate ring is where it cuts the
+    ring's tips; root: the flex tip's deepest reach, R0 + E + (flex tip above
+    the neutral line). For a standard ring the space's own low and high radii.
+    """
+    if design.params.tooth == Tooth.CONJUGATE:
+        long_axis = design.cam.long_radius - design.cam.R0
+        return (long_axis + design.flex_tooth.low_radius, long_axis + design.flex_tooth.high_radius)
+    space = design.circular_space
+    return space.low_radius, space.high_radius
+
+
+def zone_circle(radius: float, zc: int) -> NDArray:
+    """A circle of ``radius`` mm as a CCW polygon with 4 Zc vertices (one on every tooth and space axis)."""
+    a = 2.0 * math.pi * np.arange(4 * zc) / (4 * zc)
+    return radius * np.stack([np.cos(a), np.sin(a)], axis=-1)
+
+
 def printed_circular_outline(design: Design) -> NDArray:
-    """The circular spline's bore as printed: the nominal bore grown by the whole clearance, mm.
+    """The circular spline's bore as printed, mm: flanks opened by flank_clearance, tips and roots by tip_clearance.
 
     The one clearance convention, shared with the emitted parts: the flex band is
-    printed nominal (:func:`printed_flex_outline`) and the circular spline's bore is
-    opened by ``clearance`` with a round offset of $fn/4 segments a quarter turn,
-    exactly as ``offset(r = clearance)`` does in circular_spline.scad. Its tooth
-    tips are then rounded by ``tip_radius``, a closing (grow by r, shrink by r)
-    that touches only the bore's concave corners, which are the ring's tips:
-    ``offset(r = -tip_radius) offset(r = tip_radius) offset(r = clearance)``. Every tooth
-    form, conjugate included, goes through the same two offsets.
+    printed nominal (:func:`printed_flex_outline`) and the circular spline's bore N is
+
+    - opened by ``flank_clearance`` f with a round offset of $fn/4 segments a quarter
+      turn (``offset(r = f)``), its concave corners (the ring's tips) then rounded by
+      ``tip_radius`` r_t: a closing ``offset(r = -r_t) offset(r = r_t)``;
+    - when ``tip_clearance`` t > f, united with the tip disk of radius r_tip + t (the
+      ring's tips cut flat, a radial gap t to the flex root land) and with N opened by t
+      beyond r_root - :data:`ROOT_ZONE_MODULES` mt (the space bottoms t radially below
+      the flex tips' deepest reach), both circles of :func:`zone_circle` (r_tip, r_root:
+      :func:`tip_and_root_radii`).
+
+    With t = f it is exactly the bore opened by the one ``clearance`` of before. Every
+    tooth form, conjugate included, goes through the same offsets.
     """
     p = design.params
     quad = max(1, p.fn // 4)
-    opened = offset_outline(circular_outline(design), p.clearance, quad_segs=quad)
+    nominal = circular_outline(design)
+    opened = offset_outline(nominal, p.flank_clearance, quad_segs=quad)
     grown = offset_outline(opened, p.tip_radius, quad_segs=quad)
-    return offset_outline(grown, -p.tip_radius, quad_segs=quad)
+    closed = offset_outline(grown, -p.tip_radius, quad_segs=quad)
+    if p.tip_clearance <= p.flank_clearance:
+        return closed
+    r_tip, r_root = tip_and_root_radii(design)
+    tips = shapely.Polygon(zone_circle(r_tip + p.tip_clearance, p.zc))
+    root_zone = shapely.Polygon(offset_outline(nominal, p.tip_clearance, quad_segs=quad)).difference(
+        shapely.Polygon(zone_circle(r_root - ROOT_ZONE_MODULES * design.mt, p.zc)))
+    bore = shapely.union_all([shapely.Polygon(closed), tips, root_zone])
+    if bore.geom_type != "Polygon":
+        bore = max(bore.geoms, key=lambda g: g.area)
+    coords = np.asarray(shapely.geometry.polygon.orient(bore, 1.0).exterior.coords)[:-1]
+    return teeth_mod.drop_repeats(coords)
 
 
 def printed_flex_outline(design: Design) -> NDArray:

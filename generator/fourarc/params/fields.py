@@ -50,7 +50,13 @@ class Params:
     wall: float
     """flex-spline wall thickness under the teeth (neutral line mid-wall) [mm]"""
     clearance: float
-    """tooth clearance: the circular spline's bore grows by this much [mm]"""
+    """tooth clearance: the circular spline's bore grows by this much (shorthand for flank_clearance and tip_clearance; an explicit one wins) [mm]"""
+    flank_clearance: float | None
+    """normal offset of the circular spline's working flanks (sets the backlash; unset: clearance) [mm]"""
+    tip_clearance: float | None
+    """radial gap at the circular spline's tips and roots, at least flank_clearance (unset: clearance) [mm]"""
+    preload: float
+    """extra radial reach of the printed cam at the long axis beyond delta/2 (the four-arc cam of delta + 2 preload; changes only the wave generator) [mm]"""
     cam_fit: float
     """radial clearance of the flex bore on the printed cam (0: perimeter-matched, run on grease; each 0.01 mm costs about 0.01 mm of long-axis reach) [mm]"""
     tip_radius: float

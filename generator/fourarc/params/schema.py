@@ -139,8 +139,19 @@ PARAMS: tuple[Param, ...] = (
     # -- print --------------------------------------------------------------
     Param("wall", "float", 1.0, "flex-spline wall thickness under the teeth (neutral line mid-wall)",
           "Print", unit="mm", min=0.3, max=10.0, step=0.05),
-    Param("clearance", "float", 0.15, "tooth clearance: the circular spline's bore grows by this much",
+    Param("clearance", "float", 0.15, "tooth clearance: the circular spline's bore grows by this much "
+          "(shorthand for flank_clearance and tip_clearance; an explicit one wins)",
           "Print", unit="mm", min=0.0, max=1.0, step=0.01),
+    # -- tooth clearances split, and the cam's preload (issue 13); resolved in validate() --
+    Param("flank_clearance", "float", None, "normal offset of the circular spline's working flanks "
+          "(sets the backlash; unset: clearance)", "Print", unit="mm", min=0.0, max=1.0, step=0.01,
+          optional=True, unset_scad=-1),
+    Param("tip_clearance", "float", None, "radial gap at the circular spline's tips and roots, at least "
+          "flank_clearance (unset: clearance)", "Print", unit="mm", min=0.0, max=1.0, step=0.01,
+          optional=True, unset_scad=-1),
+    Param("preload", "float", 0.0, "extra radial reach of the printed cam at the long axis beyond delta/2 "
+          "(the four-arc cam of delta + 2 preload; changes only the wave generator)", "Print", unit="mm",
+          min=0.0, max=0.5, step=0.01),
     Param("cam_fit", "float", 0.0,
           "radial clearance of the flex bore on the printed cam (0: perimeter-matched, run on grease; "
           "each 0.01 mm costs about 0.01 mm of long-axis reach)", "Print", unit="mm", min=-0.1, max=0.5,
@@ -349,6 +360,21 @@ def check_rules(values: Mapping[str, Any]) -> None:
                          f"(arc radius R0 = {R0:.4g} mm, eq 9)")
 
 
+def split_clearances(values: Mapping[str, Any]) -> dict[str, float]:
+    """The one clearance rule: ``clearance`` sets flank_clearance and tip_clearance unless they are given.
+
+    Applied once, here, so every consumer reads resolved ``flank_clearance`` and
+    ``tip_clearance`` (mm) and never ``clearance`` itself. The tip and root gap
+    may not be smaller than the flank offset, which already opens them by that much.
+    """
+    flank = values["clearance"] if values["flank_clearance"] is None else values["flank_clearance"]
+    tip = values["clearance"] if values["tip_clearance"] is None else values["tip_clearance"]
+    if tip < flank:
+        raise ParamError("tip_clearance", f"{tip:g} mm is below flank_clearance = {flank:g} mm (the flank "
+                         "offset opens tips and roots by at least that much)")
+    return {"flank_clearance": float(flank), "tip_clearance": float(tip)}
+
+
 def check_printable(values: Mapping[str, Any]) -> None:
     """Rules for making parts only: the printed wave generator is always the four-arc cam."""
     if values["cam_shape"] != "four_arc":
@@ -364,5 +390,6 @@ def validate(values: Mapping[str, Any]) -> Inputs:
     merged = defaults()
     merged.update(values)
     checked = {p.name: check_value(p, merged[p.name]) for p in PARAMS}
+    checked.update(split_clearances(checked))
     check_rules(checked)
     return Inputs(MappingProxyType(checked))

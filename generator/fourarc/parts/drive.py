@@ -86,7 +86,7 @@ def layout(design: Design) -> Layout:
         if pitch < p.output_bolt_hole + 1.0:
             raise ParamError("output_bolts", f"{p.output_bolts} holes of {p.output_bolt_hole} mm do not fit "
                              f"on a {bolt_circle:.1f} mm circle")
-    root_cs = design.circular_space.high_radius + p.clearance
+    root_cs = design.circular_space.high_radius + max(p.tip_clearance, p.flank_clearance)
     housing_d = 2.0 * (root_cs + p.housing_wall)
     housing_bolt_circle = 2.0 * root_cs + p.housing_wall
     if p.housing_bolt_hole > p.housing_wall - 1.0:
@@ -184,7 +184,7 @@ def wave_generator(design: Design, lay: Layout) -> csg.Part:
     """
     p = design.params
     printed = p.bearing == "printed"
-    nominal = cam_mod.cam_outline(design.cam, lay.cam_offset + p.cam_fit * printed, CAM_SEGMENTS)
+    nominal = cam_mod.cam_outline(design.wave_cam, lay.cam_offset + p.cam_fit * printed, CAM_SEGMENTS)  # + preload
     fit = p.cam_fit if printed else 0.0
     shaft = csg.Shaft(p.shaft, p.shaft_diameter, p.shaft_fit, p.shaft_flat, p.key_width)
     outline = csg.Points("cam_outline", nominal, "four-arc line offset to the cam's nominal surface (mm)")
@@ -232,27 +232,37 @@ def flex_spline(design: Design, lay: Layout) -> csg.Part:
 def circular_spline(design: Design, lay: Layout) -> csg.Part:
     """Internal Zc-tooth ring in a round flange with the housing bolt circle.
 
-    Customizer: ``clearance`` and ``housing_bolt_hole``, each guarded so that the bolt holes keep
-    a web to the opened tooth spaces and to the rim. The bolt count and the tip radius are shared
-    with other parts, so they are baked.
+    Customizer: ``flank_clearance`` and ``housing_bolt_hole``, each guarded so that the bolt holes keep
+    a web to the opened tooth spaces and to the rim. The bolt count, the tip radius and ``tip_clearance``
+    (its tip and root circles) are shared with other parts or baked, so they are baked.
     """
     p = design.params
     bore = csg.Points("bore", outlines.circular_outline(design), "nominal toothed bore (mm)")
-    root = design.circular_space.high_radius  # nominal; the printed root is this + clearance
+    root = design.circular_space.high_radius  # nominal; the printed root is this + tip_clearance
     rb = 0.5 * lay.housing_bolt_circle
     inner_web = rb - root - limits.WEB_MM  # >= clearance + hole / 2
     rim = limits.hole_ring_max(p.housing_bolts, lay.housing_bolt_circle, 30.0, 0.0, 0.5 * lay.housing_d)
-    clearance = csg.schema_var("clearance", p.clearance, hi=inner_web - 0.5 * p.housing_bolt_hole)
-    hole = csg.schema_var("housing_bolt_hole", p.housing_bolt_hole, hi=min(rim, 2.0 * (inner_web - p.clearance)))
+    wider = max(p.tip_clearance, p.flank_clearance)
+    clearance = csg.schema_var("flank_clearance", p.flank_clearance,
+                               hi=inner_web - 0.5 * p.housing_bolt_hole - (wider - p.flank_clearance))
+    hole = csg.schema_var("housing_bolt_hole", p.housing_bolt_hole, hi=min(rim, 2.0 * (inner_web - wider)))
     guards = (
         csg.at_most(hole, rim, f"over {rim:.2f} mm the bolt holes break through the rim or into each other"),
-        csg.Limit(((0.5, hole), (1.0, clearance)), inner_web, "housing_bolt_hole",
+        csg.Limit(((0.5, hole), (1.0, clearance)), inner_web - (wider - p.flank_clearance), "housing_bolt_hole",
                   f"clearance + housing_bolt_hole / 2 over {inner_web:.2f} mm: the bolt holes reach the tooth spaces"),
     )
     # a closing of the opened bore rounds only its concave corners: the ring's tooth tips
     printed = csg.Offset(p.tip_radius, csg.Offset(p.tip_radius, csg.Offset(clearance, csg.Polygon(bore))), sign=-1.0)
+    relief: tuple[csg.Shape, ...] = ()
+    if p.tip_clearance > p.flank_clearance:  # tips and roots opened further (outlines.printed_circular_outline)
+        r_tip, r_root = outlines.tip_and_root_radii(design)
+        tips = csg.Points("tip_circle", outlines.zone_circle(r_tip + p.tip_clearance, p.zc),
+                          "the ring's tips cut at tip_clearance from the flex root land (mm)")
+        zone = csg.Points("root_zone", outlines.zone_circle(r_root - outlines.ROOT_ZONE_MODULES * design.mt, p.zc),
+                          "beyond this circle the spaces are opened by tip_clearance (mm)")
+        relief = (csg.Polygon(tips), csg.Difference(csg.Offset(p.tip_clearance, csg.Polygon(bore)), (csg.Polygon(zone),)))
     shape = csg.Difference(csg.Circle(lay.housing_d), (
-        printed,
+        printed, *relief,
         csg.RingOf(p.housing_bolts, lay.housing_bolt_circle, csg.Circle(hole), start_deg=30.0),
     ))
     height = p.head_clearance + p.band_width

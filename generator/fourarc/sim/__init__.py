@@ -17,7 +17,8 @@ from ..geometry import outlines
 from ..geometry.design import Design
 from ..params.schema import ParamError, Tooth
 from .bodies import SimCam
-from .engine import CONTACT_MM, INTERFERENCE_MM, FirstContact, Simulation, first_contact, mesh_period, simulate
+from .engine import (CONTACT_MM, INTERFERENCE_MM, FirstContact, Simulation, first_contact, mesh_period,
+                     printed_penetration, simulate)
 
 __all__ = ["CONTACT_MM", "INTERFERENCE_MM", "FirstContact", "MeshCheck", "Simulation", "check_mesh",
            "contact_summary", "first_contact", "interference_warnings", "mesh_period", "printed_contact",
@@ -111,7 +112,12 @@ def printed_contact(design: Design, sim: Simulation) -> tuple[FirstContact, str]
     """
     line = design.assembled
     on_design = line.on_support == design.cam
-    name = "design four-arc (the fits leave no slack)" if on_design else "assembled ring model"
+    if on_design:
+        name = "design four-arc (the fits leave no slack)"
+    elif line.on_support is not None and line.on_support == design.wave_cam:
+        name = f"printed cam's four-arc (delta + 2 x preload {design.params.preload:g} mm)"
+    else:
+        name = "assembled ring model"
     reuse = None
     if on_design and sim.cam == SimCam.FOURARC:
         reuse = (np.radians(sim.backlash_ccw_arcmin / 60.0), np.radians(sim.backlash_cw_arcmin / 60.0))

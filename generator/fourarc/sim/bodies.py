@@ -141,8 +141,9 @@ def neutral_line(design: Design, cam: str = "fourarc") -> NeutralLine:
 
     ``"fourarc"``: the paper's; ``"sinusoid"``: eq (1) with the same delta;
     ``"assembled"``: the line the printed flex spline takes on its wave
-    generator (:attr:`fourarc.geometry.design.Design.assembled`) -- the design
-    four-arc itself when the fits leave no slack.
+    generator (:attr:`fourarc.geometry.design.Design.assembled`, on the printed
+    cam :attr:`~fourarc.geometry.design.Design.wave_cam`, so with any preload) --
+    the design four-arc itself when the fits leave no slack and preload = 0.
     """
     if cam == SimCam.SINUSOID:
         return SinusoidLine(sin_mod.sinusoid_cam(design.params.df, design.delta))

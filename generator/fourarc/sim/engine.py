@@ -38,6 +38,7 @@ all pairs of a chunk of steps at once (no Python loop over pairs):
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from collections.abc import Callable
@@ -469,6 +470,23 @@ def first_contact(design: Design, steps: int = 360, cam: str = "assembled", star
         out["polar_deg"][name] = polar
         out["backlash_arcmin"][name] = np.degrees(beta) * 60.0
     return FirstContact(wg_angle=phi, **out)
+
+
+def printed_penetration(design: Design, steps: int = 360, cam: str = "assembled", start: float = 0.0) -> NDArray:
+    """Per step, the deepest penetration (mm, 0 when clear) of the printed pair at zero output torque.
+
+    The flex cells on the as-assembled line (on the printed cam, so with any
+    ``preload``) against the printed ring teeth (:func:`fourarc.geometry.outlines.printed_circular_outline`),
+    rigid, output not turned: what a preload pushes into the ring beyond the printed
+    clearances, which the bodies must then take elastically.
+    """
+    b = bodies(design, cam)
+    printed = dataclasses.replace(b, tooth=b.tooth_printed)
+    p = design.params
+    phi = start + mesh_period(design) * np.arange(steps) / steps
+    s = np.arange(b.zf) * (b.line.perimeter / b.zf) + b.line.R * (-phi[:, None] * p.zc / p.zf)
+    return np.concatenate([_nominal(printed, phi[lo:lo + _CHUNK], s[lo:lo + _CHUNK])["depth"].max(axis=1)
+                           for lo in range(0, steps, _CHUNK)])
 
 
 def _output_angle(b: Bodies, phi: NDArray, s: NDArray) -> NDArray:
