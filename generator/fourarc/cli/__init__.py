@@ -15,7 +15,7 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
-from ..params.config import design_name, parse_sets, resolve
+from ..params.config import design_name, layered, parse_sets, read_printer, resolve
 from ..params.schema import PARAMS, Inputs, ParamError, parse_text
 
 #: Modules under ``fourarc.cli``, each with ``register(subparsers)`` adding its subcommand(s)
@@ -42,6 +42,8 @@ def add_design_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", metavar="FILE.toml", help="design file (default: the default design)")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="override one parameter; repeatable")
+    parser.add_argument("--printer", metavar="FILE.toml",
+                        help="printer profile: calibrated clearances and fits (schema names); --set and flags win")
     group = parser.add_argument_group("design parameters (see `fourarc params`)")
     for p in PARAMS:
         flags = [f"--{p.name}"]
@@ -59,7 +61,16 @@ def inputs_from(args: argparse.Namespace) -> tuple[Inputs, str]:
         if text is not None:
             overrides[p.name] = parse_text(p, text)
     overrides.update(parse_sets(args.set))
-    return resolve(args.config, overrides), design_name(args.config, overrides)
+    printer = getattr(args, "printer", None)
+    named = {**(read_printer(printer) if printer is not None else {}), **overrides}  # a profile renames too
+    return resolve(args.config, overrides, printer), design_name(args.config, named)
+
+
+def value_sources(args: argparse.Namespace) -> dict[str, str]:
+    """Where each parameter's value came from (default / design file / printer / command line)."""
+    overrides = {p.name: parse_text(p, t) for p in PARAMS if (t := getattr(args, f"param_{p.name}")) is not None}
+    overrides.update(parse_sets(args.set))
+    return layered(args.config, overrides, getattr(args, "printer", None))[1]
 
 
 def part_design(args: argparse.Namespace):  # noqa: ANN201 - -> tuple[Design, str]

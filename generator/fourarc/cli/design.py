@@ -13,7 +13,7 @@ import argparse
 import sys
 
 from ..params.schema import ParamError
-from . import add_design_options, inputs_from
+from . import add_design_options, inputs_from, value_sources
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -50,6 +50,7 @@ def run(args: argparse.Namespace) -> int:
             obj["warnings"].append(f"rate: {err}")
         obj["results"]["rated_torque_Nm"] = rating["rated_torque_Nm"]
         obj["results"]["limited_by"] = rating["limited_by"]
+        obj["sources"] = value_sources(args)  # default / design file / printer / command line
         sys.stdout.write(to_json(obj))
     else:
         sys.stdout.write(text_report(design, name) + "".join(f"warning: {w}\n" for w in warnings))

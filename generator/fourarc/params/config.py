@@ -65,13 +65,51 @@ def parse_sets(items: Iterable[str]) -> dict[str, Any]:
     return out
 
 
-def resolve(config: str | Path | None = None, overrides: Mapping[str, Any] | None = None) -> Inputs:
-    """Schema defaults, then the config file, then overrides; validated."""
+#: What a printer profile (``--printer FILE.toml``) may hold: the values a maker calibrates for one
+#: printer (tooth clearances, the sliding, shaft, hole and bearing fits, tip rounding, layers, bed),
+#: under the schema's names. Anything about the drive itself belongs in the design file.
+PRINTER_PARAMS: frozenset[str] = frozenset({
+    "clearance", "flank_clearance", "tip_clearance", "cam_fit", "tip_radius", "root_fillet",
+    "shaft_fit", "bearing_fit", "race_clearance", "tap_hole", "output_bolt_hole", "housing_bolt_hole",
+    "mount_bolt_hole", "nema_hole", "pilot_diameter", "layer_height", "bed_size",
+})
+
+#: Where a value came from, in the order later ones override earlier ones.
+SOURCES = ("default", "design file", "printer", "command line")
+
+
+def read_printer(path: str | Path) -> dict[str, Any]:
+    """Parse a printer profile: a flat TOML file of :data:`PRINTER_PARAMS` only (not yet validated)."""
+    try:
+        data = read_config(path)
+    except ParamError as err:
+        raise ParamError("printer" if err.param == "config" else err.param, err.reason) from None
+    for key in data:
+        if key not in PRINTER_PARAMS:
+            raise ParamError(key, f"not a print-calibration parameter, so not allowed in the printer profile "
+                             f"{Path(path).name} (put it in the design file)")
+    return data
+
+
+def layered(config: str | Path | None = None, overrides: Mapping[str, Any] | None = None,
+            printer: str | Path | None = None) -> tuple[dict[str, Any], dict[str, str]]:
+    """The given values (defaults left out) and each parameter's source (:data:`SOURCES`), later winning:
+    the design file, then the printer profile, then overrides (``--set`` and flags)."""
     values: dict[str, Any] = {}
-    if config is not None:
-        values.update(read_config(config))
-    values.update(overrides or {})
-    return validate(values)
+    sources = {name: SOURCES[0] for name in BY_NAME}
+    layers = ((SOURCES[1], read_config(config) if config is not None else {}),
+              (SOURCES[2], read_printer(printer) if printer is not None else {}),
+              (SOURCES[3], dict(overrides or {})))
+    for source, layer in layers:
+        values.update(layer)
+        sources.update(dict.fromkeys(layer, source))
+    return values, sources
+
+
+def resolve(config: str | Path | None = None, overrides: Mapping[str, Any] | None = None,
+            printer: str | Path | None = None) -> Inputs:
+    """Schema defaults, then the config file, then the printer profile, then overrides; validated."""
+    return validate(layered(config, overrides, printer)[0])
 
 
 def design_name(config: str | Path | None, overrides: Mapping[str, Any] | None = None) -> str:
