@@ -93,7 +93,8 @@ def _nodes(shape: csg.Shape) -> Iterable[csg.Shape]:
 
 
 def _points_of(shape: csg.Shape) -> Iterable[csg.Points]:
-    return (node.outline for node in _nodes(shape) if isinstance(node, csg.Polygon))
+    named = {node.outline.name: node.outline for node in _nodes(shape) if isinstance(node, csg.Polygon)}
+    return iter(named.values())  # once each: a tree may draw one outline twice (the ring's two offsets)
 
 
 def _uses_shaft(part: csg.Part) -> bool:
