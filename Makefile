@@ -13,6 +13,7 @@ PIP     := $(PY) -m pip install -q --disable-pip-version-check
 DESIGN  ?=
 FORMAT  ?= stl
 
+.PHONY: wave-generators
 .PHONY: all print examples test test-slow step bench images generate readme golden scad clean openscad gmsh-libs web test-web
 
 all: print
@@ -46,6 +47,11 @@ gmsh-libs:
 # STLs of the default design (DESIGN=examples/x.toml for another) in build/stl/<design>/
 print: $(RUN) openscad
 	$(FOURARC) print $(if $(DESIGN),--config "$(DESIGN)") --format $(FORMAT)
+
+# the wave generator alone at 0.05 mm preload steps, notch-labelled, with predicted backlash and strain
+# (build/stl/<design>/wave_generators/; DESIGN=examples/x.toml for another design)
+wave-generators: $(RUN) openscad
+	$(PY) tools/wave_generators.py $(if $(DESIGN),--config "$(DESIGN)")
 
 examples: $(RUN) openscad
 	@for f in examples/*.toml; do $(FOURARC) print --config $$f --format $(FORMAT) || exit 1; done

@@ -12,7 +12,7 @@ from fourarc.params.schema import validate
 from fourarc.sim import simulate, summary
 
 TOP = {"steps", "max_penetration_mm", "max_overlap_mm2", "worst", "teeth_in_contact", "backlash_arcmin",
-       "per_step", "first_contact"}
+       "per_step", "first_contact", "printed_penetration_mm"}
 CONTACT = {"teeth_within_5um", "teeth_within_10um", "loaded_overlap_ratio", "loaded_polar_deg", "backlash_arcmin",
            "transmission_error_arcmin"}
 STEP = {"wg_angle_deg", "max_penetration_mm", "max_overlap_mm2", "min_clearance_mm", "teeth_in_contact",
@@ -31,7 +31,8 @@ def test_json_has_the_issue_schema(capsys):
     for key in ("max_penetration_mm", "max_overlap_mm2"):
         assert isinstance(obj[key], float)
     fc = obj["first_contact"]
-    assert set(fc) == {"line", "cw", "ccw"} and "four-arc" in fc["line"]
+    assert set(fc) == {"line", "backlash_arcmin", "cw", "ccw"} and "four-arc" in fc["line"]
+    assert obj["printed_penetration_mm"] == 0.0  # no preload: the printed pair is clear
     for d in ("cw", "ccw"):
         assert set(fc[d]) == CONTACT
         assert isinstance(fc[d]["teeth_within_10um"]["min"], int)

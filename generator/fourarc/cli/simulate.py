@@ -52,7 +52,7 @@ def _progress(done: int, total: int) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..emit.report import to_json
     from ..geometry.design import Design
-    from ..sim import contact_summary, printed_contact, simulate, summary
+    from ..sim import contact_summary, printed_contact, printed_penetration, simulate, summary
 
     steps = _steps(args.steps)
     for flag, path, ext in (("--plot", args.plot, ".png"), ("--animate", args.animate, ".gif")):
@@ -66,6 +66,7 @@ def run(args: argparse.Namespace) -> int:
     contact, line = printed_contact(design, sim)
     obj = summary(sim)
     obj["first_contact"] = contact_summary(contact, line)
+    obj["printed_penetration_mm"] = round(float(printed_penetration(design, steps=steps, start=float(sim.wg_angle[0])).max()), 7)
     written = _pictures(design, sim, contact, args)
     if args.json:
         sys.stdout.write(to_json(obj))
@@ -107,7 +108,9 @@ def _text(name: str, design, obj: dict, cam: str) -> str:
         verdict = "no tooth ever touches: all backlash is slop"
     else:
         verdict = "meshes"
-    c = p.clearance
+    c = p.flank_clearance
+    fc = obj["first_contact"]
+    total = (fc["backlash_arcmin"]["min"], fc["backlash_arcmin"]["max"])
     rows = [
         f"fourarc simulate '{name}': {cam} cam, tooth={p.tooth}, {obj['steps']} steps over one mesh "
         f"period ({period:.4f} deg of the wave generator)",
@@ -118,10 +121,14 @@ def _text(name: str, design, obj: dict, cam: str) -> str:
         f"  worst                       wave generator {worst['wg_angle_deg']:.4f} deg, tooth {worst['tooth']}, "
         f"arc {worst['segment']}",
         f"  teeth in contact (5 um)     {obj['teeth_in_contact']['min']:>4} - {obj['teeth_in_contact']['max']}",
-        f"  backlash as printed         {obj['backlash_arcmin']['min']:10.2f} - {obj['backlash_arcmin']['max']:.2f} "
-        f"arcmin (clearance {c:g} mm; 2c/R alone: {math.degrees(2 * c / design.cam.R) * 60:.2f} arcmin)",
+        f"  backlash on the design cam  {obj['backlash_arcmin']['min']:10.2f} - {obj['backlash_arcmin']['max']:.2f} "
+        f"arcmin (flank clearance {c:g} mm, tip {p.tip_clearance:g} mm; 2c/R alone: "
+        f"{math.degrees(2 * c / design.cam.R) * 60:.2f} arcmin)",
+        f"  backlash as assembled       {total[0]:10.2f} - {total[1]:.2f} arcmin (preload {p.preload:g} mm; "
+        f"{fc['line']})",
+        f"  printed interference        {1000 * obj['printed_penetration_mm']:10.2f} um   (rigid, zero torque: what the "
+        "preload leaves for the bodies to take elastically)",
     ]
-    fc = obj["first_contact"]
     for d in ("ccw", "cw"):
         f = fc[d]
         rows.append(f"  as printed, turned {d:<3} to first contact ({fc['line']}):")

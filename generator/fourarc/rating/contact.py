@@ -34,8 +34,12 @@ _NORMAL_GAP_MM = 2e-3
 
 
 def sim_cam(design: Design) -> str:
-    """The simulation's cam name for the design's ``cam_shape``."""
-    return "sinusoid" if design.params.cam_shape == "sinusoid" else "fourarc"
+    """The simulation's cam name for the design's ``cam_shape``; with a preload the printed cam's line
+    (``"assembled"``, on :attr:`~fourarc.geometry.design.Design.wave_cam`), so that the tooth gaps,
+    backlash and engagement depth see it."""
+    if design.params.cam_shape == "sinusoid":
+        return "sinusoid"
+    return "assembled" if design.params.preload > 0.0 else "fourarc"
 
 
 @dataclass(frozen=True)

@@ -517,8 +517,10 @@ def _figures(design: Design, chain: Chain, table: Table, t_rated: float, t_peak:
     sig_t = fmax(s_r) * chain.flex_sector.rim_stress_per_N
     # friction: cam (preload of the band spread by delta, plus the separating force) and teeth
     mu = p.friction if p.bearing == "printed" else BALL_BEARING_FRICTION
-    # the cam spreads the band's long axis by delta/2 each side: a ring under two opposed loads
-    preload = 0.5 * design.delta / springs.ring_radial_compliance(
+    # the cam spreads the band's long axis by delta/2 (+ the cam's preload) each side: a ring under two opposed
+    # loads; at zero torque the tooth contacts carry nothing (rigid: a preload within the flank gap), so this
+    # cam friction is the whole drag
+    preload = (design.wave_cam.long_radius - design.cam.R) / springs.ring_radial_compliance(
         design.cam.R, design.rim_thickness, p.band_width, MATERIALS[p.material].E_MPa)
     r_long = design.cam.long_radius
     drag = 2.0 * mu * preload * r_long

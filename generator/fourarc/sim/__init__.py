@@ -90,7 +90,8 @@ def contact_summary(fc: FirstContact, line: str) -> dict[str, Any]:
     overlap with the ring's teeth over the flex tooth height; the transmission
     error is the peak-to-peak of the contact angle over the period.
     """
-    out: dict[str, Any] = {"line": line}
+    out: dict[str, Any] = {"line": line,  # total, both ways: the backlash on this line (with any preload)
+                           "backlash_arcmin": _span(fc.backlash_arcmin["ccw"] + fc.backlash_arcmin["cw"])}
     for d in ("cw", "ccw"):
         loaded = fc.gap[d] <= LOADED_MM
         out[d] = {
