@@ -155,7 +155,8 @@ def profile(tmp_path):
 def test_every_design_command_applies_the_profile(command, profile):
     args = build_parser().parse_args([command, *COMMANDS[command], "--printer", str(profile)])
     inputs, name = inputs_from(args)
-    assert (inputs["flank_clearance"], inputs["shaft_fit"], inputs["tip_clearance"]) == (0.04, 0.12, 0.15)
+    p = Design(inputs).params
+    assert (p.flank_clearance, p.shaft_fit, p.tip_clearance) == (0.04, 0.12, 0.15)
     assert name != "robot_joint_40"  # a profiled design never takes the plain design's folder
 
 
@@ -165,7 +166,7 @@ def test_command_line_overrides_the_profile_and_the_profile_the_design(profile, 
     args = build_parser().parse_args(["design", "--config", str(design_file), "--printer", str(profile),
                                       "--set", "flank_clearance=0.06"])
     inputs, _ = inputs_from(args)
-    assert (inputs["flank_clearance"], inputs["shaft_fit"]) == (0.06, 0.12)
+    assert (inputs["flank_clearance"], inputs["shaft_fit"], inputs["tip_clearance"]) == (0.06, 0.12, None)
     sources = value_sources(args)
     assert (sources["flank_clearance"], sources["shaft_fit"], sources["zc"], sources["wall"]) == \
         ("command line", "printer", "design file", "default")

@@ -76,13 +76,14 @@ module _web_report(d) {
     // (the library's fourarc_bending_strain() bends the wall alone)
     root_offset = fourarc_flex_tooth(d)[3] - cam[0];
     rim = max(g("wall"), root_offset + 0.5 * g("wall"));
-    strain = [0.5 * rim * abs(1 / cam[0] - 1 / R), 0.5 * rim * abs(1 / cam[1] - 1 / R),
+    wave = fourarc_wave_cam(d);  // the printed cam (preload): it bends the band and carries the line
+    strain = [0.5 * rim * abs(1 / wave[0] - 1 / R), 0.5 * rim * abs(1 / wave[1] - 1 / R),
               _FOURARC_STRAIN_LIMITS[search([g("material")], _FOURARC_STRAIN_LIMITS)[0]][1]];
     sin_len = fourarc_sinusoid_perimeter(df, delta);
     radial = _web_radial_difference(cam, df, delta);
     eq24 = 0.5 * mt * (zc - Zt);
-    fits = _web_fits(d, cam);
-    line = _web_assembled(cam, fits);
+    fits = _web_fits(d, wave);
+    line = _web_assembled(wave, fits);
     ha = _fa_get_or(d, "addendum_flex", "addendum");
     x = g("shift_flex");
     pitch = cam[0] + h;
@@ -110,7 +111,7 @@ module _web_report(d) {
         ["strain_arc_AB", strain[0]], ["strain_arc_BC", strain[1]], ["strain_max", max(strain[0], strain[1])],
         ["strain_limit", strain[2]],
         ["assembled_long_axis_radius", line[0]],
-        ["assembled_long_axis_error", is_undef(line) ? undef : line[0] - (cam[0] + cam[2])],
+        ["assembled_long_axis_error", is_undef(line) ? undef : line[0] - (wave[0] + wave[2])],
         ["assembled_delta", is_undef(line) ? undef : line[0] - line[1]],
         ["assembled_max_deviation_AB", line[2]], ["assembled_hoop_strain", line[5]],
         ["flex_pitch_radius", pitch], ["flex_root_offset", root_offset],
@@ -127,7 +128,7 @@ module _web_report(d) {
         echo(str("FA|results|", r[0], "|", is_bool(r[1]) ? str(r[1]) : _web_exact(r[1])));
     assembled = [
         ["long_axis_radius", line[0]],
-        ["long_axis_error", is_undef(line) ? undef : line[0] - (cam[0] + cam[2])],
+        ["long_axis_error", is_undef(line) ? undef : line[0] - (wave[0] + wave[2])],
         ["short_axis_radius", line[1]],
         ["delta", is_undef(line) ? undef : line[0] - line[1]],
         ["delta_error", is_undef(line) ? undef : (line[0] - line[1]) - ((cam[0] + cam[2]) - (cam[1] - cam[2]))],

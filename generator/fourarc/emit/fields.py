@@ -21,6 +21,7 @@ from dataclasses import dataclass, fields
 from types import MappingProxyType
 
 from .schema import %s  # noqa: F401 - field types
+from .schema import split_clearances
 
 
 @dataclass(frozen=True)
@@ -32,8 +33,9 @@ class Params:
 FOOTER = '''
     @classmethod
     def of(cls, inputs: Inputs) -> Params:
-        """The record of validated ``inputs``."""
-        return cls(**{FIELD_OF.get(name, name): value for name, value in inputs.values.items()})
+        """The record of validated ``inputs``; flank_clearance and tip_clearance resolved (never None here)."""
+        values = {**inputs.values, **split_clearances(inputs.values)}
+        return cls(**{FIELD_OF.get(name, name): value for name, value in values.items()})
 
 
 #: Field names that differ from their schema names (Python keywords).

@@ -7,6 +7,7 @@ from dataclasses import dataclass, fields
 from types import MappingProxyType
 
 from .schema import CamShape, FlexTooth, Inputs, Material, Shaft, Tooth  # noqa: F401 - field types
+from .schema import split_clearances
 
 
 @dataclass(frozen=True)
@@ -142,8 +143,9 @@ class Params:
 
     @classmethod
     def of(cls, inputs: Inputs) -> Params:
-        """The record of validated ``inputs``."""
-        return cls(**{FIELD_OF.get(name, name): value for name, value in inputs.values.items()})
+        """The record of validated ``inputs``; flank_clearance and tip_clearance resolved (never None here)."""
+        values = {**inputs.values, **split_clearances(inputs.values)}
+        return cls(**{FIELD_OF.get(name, name): value for name, value in values.items()})
 
 
 #: Field names that differ from their schema names (Python keywords).

@@ -363,9 +363,11 @@ def check_rules(values: Mapping[str, Any]) -> None:
 def split_clearances(values: Mapping[str, Any]) -> dict[str, float]:
     """The one clearance rule: ``clearance`` sets flank_clearance and tip_clearance unless they are given.
 
-    Applied once, here, so every consumer reads resolved ``flank_clearance`` and
-    ``tip_clearance`` (mm) and never ``clearance`` itself. The tip and root gap
-    may not be smaller than the flank offset, which already opens them by that much.
+    Checked by :func:`validate` and applied once, by the typed record
+    (:meth:`fourarc.params.fields.Params.of`), so every consumer reads resolved
+    ``design.params.flank_clearance`` and ``tip_clearance`` (mm) and never ``clearance``;
+    the inputs keep them unset (None), like every optional parameter. The tip and root
+    gap may not be smaller than the flank offset, which already opens them by that much.
     """
     flank = values["clearance"] if values["flank_clearance"] is None else values["flank_clearance"]
     tip = values["clearance"] if values["tip_clearance"] is None else values["tip_clearance"]
@@ -390,6 +392,6 @@ def validate(values: Mapping[str, Any]) -> Inputs:
     merged = defaults()
     merged.update(values)
     checked = {p.name: check_value(p, merged[p.name]) for p in PARAMS}
-    checked.update(split_clearances(checked))
+    split_clearances(checked)  # checks tip >= flank; the typed record (Params.of) applies it
     check_rules(checked)
     return Inputs(MappingProxyType(checked))
