@@ -131,7 +131,7 @@ module _web_report(d) {
         ["long_axis_error", is_undef(line) ? undef : line[0] - (wave[0] + wave[2])],
         ["short_axis_radius", line[1]],
         ["delta", is_undef(line) ? undef : line[0] - line[1]],
-        ["delta_error", is_undef(line) ? undef : (line[0] - line[1]) - ((cam[0] + cam[2]) - (cam[1] - cam[2]))],
+        ["delta_error", is_undef(line) ? undef : (line[0] - line[1]) - ((wave[0] + wave[2]) - (wave[1] - wave[2]))],
         ["max_deviation_AB", line[2]], ["cam_contact_lo", line[3]], ["cam_contact_hi", line[4]],
         ["hoop_strain", line[5]]];
     for (r = assembled) echo(str("FA|assembled|", r[0], "|", _web_exact(r[1])));

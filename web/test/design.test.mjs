@@ -103,6 +103,8 @@ function compare(page, { design: full, mesh }, label) {
   const python = { ...full, results: Object.fromEntries(Object.entries(full.results).filter(([k]) => !RATING.includes(k))),
                    warnings: full.warnings.filter((w) => !w.startsWith("rate: ")) };
   for (const k of RATING) assert.ok(k in full.results, `${label}: fourarc design --json has no ${k}`);
+  assert.ok("sources" in full, `${label}: fourarc design --json has no sources`);
+  delete python.sources;  // where each value came from (design file, --printer, --set): the CLI's, not the page's
   assert.deepEqual(Object.keys(page), Object.keys(python), `${label}: keys`);
   assert.deepEqual(page.inputs, python.inputs, `${label}: inputs`);
   const designWarnings = python.warnings.filter((w) => !mesh.includes(w));
