@@ -67,8 +67,8 @@ def _assembled(design, meshes):
 def test_the_printed_cam_puts_the_long_axis_where_the_design_does(printed, name):
     design, meshes = printed[name]
     shape = _assembled(design, meshes)
-    assert abs(shape.long_axis_radius - design.cam.long_radius) < ASSEMBLED_TOLERANCE
-    assert abs(shape.long_axis_radius - design.cam.long_radius) < 0.005  # in fact within a few um
+    assert abs(shape.long_axis_radius - design.wave_cam.long_radius) < ASSEMBLED_TOLERANCE
+    assert abs(shape.long_axis_radius - design.wave_cam.long_radius) < 0.005  # in fact within a few um
 
 
 def test_the_former_sliding_clearance_fails_the_cam_check(printed):

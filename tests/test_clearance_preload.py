@@ -100,6 +100,11 @@ def test_preload_is_the_four_arc_of_delta_plus_twice_preload():
     assert loaded.results()["strain_max"] > base.results()["strain_max"]
 
 
+def test_a_preload_past_the_tip_clearance_warns_that_the_tips_bottom():
+    assert not [w for w in _design(tip_clearance=0.15, preload=0.1).warnings() if w.startswith("preload:")]
+    assert [w for w in _design(tip_clearance=0.15, preload=0.15).warnings() if w.startswith("preload:")]
+
+
 def _backlash_and_penetration(design: Design, steps: int = 24) -> tuple[float, float]:
     sim = simulate(design, steps=steps)
     contact, _ = printed_contact(design, sim)

@@ -284,6 +284,9 @@ class Design:
             out.append(f"wall: bending strain {100 * r['strain_max']:.2f} % of the {self.rim_thickness:.2f} mm rim "
                        "under the teeth exceeds the "
                        f"{p.material} limit {100 * r['strain_limit']:.2f} %")
+        if p.preload > 0.0 and p.preload >= p.tip_clearance:  # the root gap at the long axis is tip_clearance
+            out.append(f"preload: {p.preload:g} mm pushes the flex tips to the circular spline's roots at the long "
+                       f"axis (tip_clearance {p.tip_clearance:g} mm): raise tip_clearance or lower the preload")
         line = self.assembled
         if abs(line.long_axis_error) > ASSEMBLED_TOLERANCE:
             fit = "cam_fit" if p.bearing == "printed" else "df"
