@@ -1743,7 +1743,8 @@ module fourarc_flex_spline(d) {
 //   flank_clearance (round offset); the flex band stays nominal.  When
 //   tip_clearance is larger, the tips are cut on a circle tip_clearance from the
 //   flex root land and the spaces beyond r_root - 0.25 mt are opened by
-//   tip_clearance (geometry/outlines.py printed_circular_outline).  A
+//   tip_clearance, and that union opened by tip_radius (geometry/outlines.py
+//   printed_circular_outline).  A
 //   closing by tip_radius (grow, then shrink) then rounds the bore's concave
 //   corners, which are the ring's tooth tips.  One linear_extrude,
 //   head_clearance + band_width tall; 2-D booleans only.
@@ -1762,14 +1763,17 @@ module fourarc_circular_spline(d) {
         difference() {
             circle(d = fourarc_get(lay, "housing_d"), $fn = fn);
             offset(r = -fourarc_get(d, "tip_radius"), $fn = fn) offset(r = fourarc_get(d, "tip_radius"), $fn = fn)
-                offset(r = c[0], $fn = fn) fourarc_circular_outline(d);
-            if (c[1] > c[0]) {  // tips and roots opened further (outlines.printed_circular_outline)
-                polygon(_fa_zone_circle(radii[0] + c[1], zc));
-                difference() {
-                    offset(r = c[1], $fn = fn) fourarc_circular_outline(d);
-                    polygon(_fa_zone_circle(radii[1] - _FA_ROOT_ZONE_MODULES * fourarc_design_mt(d), zc));
-                }
-            }
+                if (c[1] > c[0])  // tips and roots opened further, then the zone's step rounded (an opening)
+                    offset(r = fourarc_get(d, "tip_radius"), $fn = fn) offset(r = -fourarc_get(d, "tip_radius"), $fn = fn)
+                        union() {
+                            offset(r = c[0], $fn = fn) fourarc_circular_outline(d);
+                            polygon(_fa_zone_circle(radii[0] + c[1], zc));
+                            difference() {
+                                offset(r = c[1], $fn = fn) fourarc_circular_outline(d);
+                                polygon(_fa_zone_circle(radii[1] - _FA_ROOT_ZONE_MODULES * fourarc_design_mt(d), zc));
+                            }
+                        }
+                else offset(r = c[0], $fn = fn) fourarc_circular_outline(d);
             for (i = [0 : n - 1]) rotate(30 + i * 360 / n) translate([0.5 * fourarc_get(lay, "housing_bolt_circle"), 0])
                 circle(d = fourarc_get(d, "housing_bolt_hole"), $fn = fn);
         }

@@ -74,8 +74,8 @@ def test_flank_gap_is_flank_clearance_and_tip_root_gaps_are_tip_clearance(flank,
     r_tip, r_root = O.tip_and_root_radii(d)
     r = np.hypot(*printed.T)
     # working flanks: between the tip circle and the root zone, every printed point is flank_clearance off
-    # (above the tip circle by the tip rounding's radius, which the closing may reach)
-    band = (r > r_tip + tip + d.params.tip_radius) & (r < r_root - O.ROOT_ZONE_MODULES * d.mt - 0.05)
+    # (clear of the tip circle and the root zone by the radius of the rounding at each)
+    band = (r > r_tip + tip + d.params.tip_radius) & (r < r_root - O.ROOT_ZONE_MODULES * d.mt - d.params.tip_radius)
     assert band.sum() > 4 * d.params.zc
     gap = shapely.distance(shapely.points(printed[band]), shapely.Polygon(nominal).exterior)
     assert gap.max() == pytest.approx(flank, abs=1e-3)

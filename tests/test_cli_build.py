@@ -30,6 +30,7 @@ def test_build_writes_every_part_and_design_json(tmp_path, capsys):
     shown = json.loads(capsys.readouterr().out)
     # design --json adds the --fast rating (fourarc rate); design.json leaves it out (builds stay quick)
     assert all(shown["results"].pop(k) is not None for k in ("rated_torque_Nm", "limited_by"))
+    assert set(shown.pop("sources").values()) == {"default"}  # and where each value came from
     assert json.loads((out / "design.json").read_text()) == shown
     header = (out / "flex_spline.scad").read_text().splitlines()[:4]
     assert header[0].startswith("// fourarc 0.1.0: flex spline")

@@ -52,5 +52,6 @@ def test_params_of_inputs_carries_every_value():
     rec = fields.Params.of(inputs)
     assert rec.zc == 102 and rec.lambda_ == 1.01 and rec.title == "x"
     assert rec.tooth is fields.Tooth.CYCLOID
-    for p in PARAMS:
-        assert getattr(rec, field_name(p.name)) == inputs[p.name]
+    for p in PARAMS:  # flank and tip clearance: unset in the inputs, resolved from clearance in the record
+        expect = inputs["clearance"] if p.name in ("flank_clearance", "tip_clearance") else inputs[p.name]
+        assert getattr(rec, field_name(p.name)) == expect

@@ -138,9 +138,11 @@ def test_every_printable_example_meshes_with_backlash_from_its_clearance(path):
     sim = simulate(d, steps=STEPS)
     assert sim.max_penetration <= INTERFERENCE_MM
     assert sim.teeth_in_contact.min() >= 1
-    c = d.inputs["clearance"]
-    reference = math.degrees(2 * c / d.cam.R) * 60  # the flank gap c each way, over the radius
-    assert reference <= sim.backlash_arcmin.min() and sim.backlash_arcmin.max() <= 1.3 * reference
+    c = d.params.flank_clearance
+    reference = math.degrees(2 * c / d.cam.R) * 60  # the flank gap c each way, over the radius (design cam)
+    # less the nominal mesh's own accepted penetration (up to INTERFERENCE_MM a flank): visible at small c
+    slack = math.degrees(2 * INTERFERENCE_MM / d.cam.R) * 60
+    assert reference - slack <= sim.backlash_arcmin.min() and sim.backlash_arcmin.max() <= 1.3 * reference
 
 
 def test_the_sinusoid_cam_on_the_same_teeth_differs(default_sim):

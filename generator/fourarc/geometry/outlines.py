@@ -99,11 +99,13 @@ def printed_circular_outline(design: Design) -> NDArray:
     - opened by ``flank_clearance`` f with a round offset of $fn/4 segments a quarter
       turn (``offset(r = f)``), its concave corners (the ring's tips) then rounded by
       ``tip_radius`` r_t: a closing ``offset(r = -r_t) offset(r = r_t)``;
-    - when ``tip_clearance`` t > f, united with the tip disk of radius r_tip + t (the
-      ring's tips cut flat, a radial gap t to the flex root land) and with N opened by t
-      beyond r_root - :data:`ROOT_ZONE_MODULES` mt (the space bottoms t radially below
-      the flex tips' deepest reach), both circles of :func:`zone_circle` (r_tip, r_root:
-      :func:`tip_and_root_radii`).
+    - when ``tip_clearance`` t > f, before that closing: united with the tip disk of
+      radius r_tip + t (the ring's tips cut flat, a radial gap t to the flex root land)
+      and with N opened by t beyond r_root - :data:`ROOT_ZONE_MODULES` mt (the space
+      bottoms t radially below the flex tips' deepest reach), both circles of
+      :func:`zone_circle` (r_tip, r_root: :func:`tip_and_root_radii`), then opened by
+      r_t (``offset(r = r_t) offset(r = -r_t)``: the zone's step gets the round the
+      flex tips give the roots). So the whole bore is closing(opening(union)).
 
     With t = f it is exactly the bore opened by the one ``clearance`` of before. Every
     tooth form, conjugate included, goes through the same offsets.
@@ -112,19 +114,19 @@ def printed_circular_outline(design: Design) -> NDArray:
     quad = max(1, p.fn // 4)
     nominal = circular_outline(design)
     opened = offset_outline(nominal, p.flank_clearance, quad_segs=quad)
+    if p.tip_clearance > p.flank_clearance:
+        r_tip, r_root = tip_and_root_radii(design)
+        tips = shapely.Polygon(zone_circle(r_tip + p.tip_clearance, p.zc))
+        root_zone = shapely.Polygon(offset_outline(nominal, p.tip_clearance, quad_segs=quad)).difference(
+            shapely.Polygon(zone_circle(r_root - ROOT_ZONE_MODULES * design.mt, p.zc)))
+        united = shapely.union_all([shapely.Polygon(opened), tips, root_zone])
+        if united.geom_type != "Polygon":
+            united = max(united.geoms, key=lambda g: g.area)
+        bore = teeth_mod.drop_repeats(np.asarray(shapely.geometry.polygon.orient(united, 1.0).exterior.coords)[:-1])
+        # an opening rounds the root zone's step (the bore's convex corners) as the flex tips round the roots
+        opened = offset_outline(offset_outline(bore, -p.tip_radius, quad_segs=quad), p.tip_radius, quad_segs=quad)
     grown = offset_outline(opened, p.tip_radius, quad_segs=quad)
-    closed = offset_outline(grown, -p.tip_radius, quad_segs=quad)
-    if p.tip_clearance <= p.flank_clearance:
-        return closed
-    r_tip, r_root = tip_and_root_radii(design)
-    tips = shapely.Polygon(zone_circle(r_tip + p.tip_clearance, p.zc))
-    root_zone = shapely.Polygon(offset_outline(nominal, p.tip_clearance, quad_segs=quad)).difference(
-        shapely.Polygon(zone_circle(r_root - ROOT_ZONE_MODULES * design.mt, p.zc)))
-    bore = shapely.union_all([shapely.Polygon(closed), tips, root_zone])
-    if bore.geom_type != "Polygon":
-        bore = max(bore.geoms, key=lambda g: g.area)
-    coords = np.asarray(shapely.geometry.polygon.orient(bore, 1.0).exterior.coords)[:-1]
-    return teeth_mod.drop_repeats(coords)
+    return offset_outline(grown, -p.tip_radius, quad_segs=quad)
 
 
 def printed_flex_outline(design: Design) -> NDArray:

@@ -253,18 +253,20 @@ def circular_spline(design: Design, lay: Layout) -> csg.Part:
     )
     # a closing of the opened bore rounds only its concave corners: the ring's tooth tips
     printed = csg.Offset(p.tip_radius, csg.Offset(p.tip_radius, csg.Offset(clearance, csg.Polygon(bore))), sign=-1.0)
-    relief: tuple[csg.Shape, ...] = ()
+    bolts = csg.RingOf(p.housing_bolts, lay.housing_bolt_circle, csg.Circle(hole), start_deg=30.0)
+    shape = csg.Difference(csg.Circle(lay.housing_d), (printed, bolts))
     if p.tip_clearance > p.flank_clearance:  # tips and roots opened further (outlines.printed_circular_outline)
         r_tip, r_root = outlines.tip_and_root_radii(design)
         tips = csg.Points("tip_circle", outlines.zone_circle(r_tip + p.tip_clearance, p.zc),
                           "the ring's tips cut at tip_clearance from the flex root land (mm)")
         zone = csg.Points("root_zone", outlines.zone_circle(r_root - outlines.ROOT_ZONE_MODULES * design.mt, p.zc),
                           "beyond this circle the spaces are opened by tip_clearance (mm)")
-        relief = (csg.Polygon(tips), csg.Difference(csg.Offset(p.tip_clearance, csg.Polygon(bore)), (csg.Polygon(zone),)))
-    shape = csg.Difference(csg.Circle(lay.housing_d), (
-        printed, *relief,
-        csg.RingOf(p.housing_bolts, lay.housing_bolt_circle, csg.Circle(hole), start_deg=30.0),
-    ))
+        relief = csg.Difference(csg.Offset(p.tip_clearance, csg.Polygon(bore)), (csg.Polygon(zone),))
+        cut = csg.Difference(csg.Circle(lay.housing_d), (csg.Offset(clearance, csg.Polygon(bore)), csg.Polygon(tips), relief))
+        # the bore's closing(opening(union)) is the material's opening(closing): no union node needed
+        r = p.tip_radius
+        flange = csg.Offset(r, csg.Offset(r, csg.Offset(r, csg.Offset(r, cut), sign=-1.0), sign=-1.0))
+        shape = csg.Difference(flange, (bolts,))
     height = p.head_clearance + p.band_width
     return csg.Part("circular_spline", "circular spline (internal teeth, housing flange)",
                     csg.Extrude(height, shape), (), (clearance, hole), color="steelblue", limits=_checked(guards))
