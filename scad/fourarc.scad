@@ -129,6 +129,7 @@ _FA_NEMA17_BOLT_SQUARE = 31;   // NEMA 17: 31 mm bolt square
 _FA_CAM_SEGMENTS = 360;        // samples of the cam outline (as the Python parts)
 _FA_SET_SCREW_SEGMENTS = 16;
 _FA_MOTOR_SCREW_HEAD = 3;      // M3 socket head height under the cam, mm (parts/drive.py MOTOR_SCREW_HEAD)
+_FA_CHAMFER_DEG = 40;          // the flex band's underside leans at most this from vertical (parts/drive.py CHAMFER_DEG)
 // largest vertex movement between conjugate sweep poses, mm: 5x the Python side's _FOURARC_CONJUGATE[0]; the
 // cap hulls keep the scallops second order (within 1.5 um of a 0.0025 mm sweep on every example)
 _FA_CONJUGATE_STEP = 0.05;
@@ -1460,11 +1461,13 @@ function fourarc_layout(d) =
          cs_root = g("tooth") == "conjugate" ? fourarc_conjugate_root(d) : fourarc_tooth_high(fourarc_circular_space(d)),
          root_offset = fourarc_tooth_low(ft) - fourarc_cam_R0(cam), margin = root_offset - 0.5 * wall)
     assert(margin >= 0, _fa_root_message(fourarc_root_hint(d)))
-    let (cup = is_undef(g("cup_length")) ? 0.8 * g("df") : g("cup_length"))
-    assert(cup >= g("band_width") + g("diaphragm") + 2,
-           str("cup_length: ", cup, " mm leaves no wall between band and diaphragm (needs > ",
-               g("band_width") + g("diaphragm") + 2, " mm)"))
-    let (wall_in = R - 0.5 * wall, wall_out = min(R + 0.5 * wall, R + root_offset - 0.02),
+    let (cup = is_undef(g("cup_length")) ? 0.8 * g("df") : g("cup_length"),
+         wall_out = min(R + 0.5 * wall, R + root_offset - 0.02),
+         least = g("band_width") + _fa_band_chamfer(d, wall_out) + g("diaphragm") + 2)
+    assert(cup >= least,
+           str("cup_length: ", cup, " mm leaves no wall between band (with its chamfer) and diaphragm (needs > ",
+               least, " mm)"))
+    let (wall_in = R - 0.5 * wall,
          bearing = _fa_bearing(g("bearing")),
          // a printed cam perimeter-matched to the flex bore at cam_fit = 0 (generator/fourarc/geometry/fits.py)
          t = is_undef(bearing) ? -(0.5 * wall + g("cam_fit")) : -(0.5 * wall + 0.5 * (fourarc_bearing_od(bearing) - fourarc_bearing_bore(bearing))),
@@ -1668,7 +1671,9 @@ module fourarc_wave_generator(d) {
 function fourarc_flex_spline(d) =
     let (lay = fourarc_layout(d), fn = fourarc_get(d, "fn"),
          T = fourarc_flex_outline(d),
-         W = _fa_circle(2 * fourarc_get(lay, "wall_out"), fn),
+         // the wall's circle with a vertex below each tooth-outline point: the band's loft pairs them radially
+         Wp = _fa_ring_with_angles(2 * fourarc_get(lay, "wall_out"), fn, [for (p = T) atan2(p[1], p[0])]),
+         W = Wp[0], pos = Wp[1],
          // the bore's polygon as long as its circle, the cam's perimeter (an inscribed one is 8 um tight at $fn 96)
          B = _fa_circle(2 * fourarc_get(lay, "wall_in") * (PI / fn) / sin(180 / fn), fn),
          centre = fourarc_get(d, "centre_hole"), bolts = fourarc_get(d, "output_bolts"),
@@ -1677,24 +1682,25 @@ function fourarc_flex_spline(d) =
              [for (k = [0 : 1 : bolts - 1]) let (a = 360 * k / bolts) _fa_circle(bh, 24, 0.5 * bc * [cos(a), sin(a)])],
              centre > 0 ? [_fa_circle(centre, max(24, floor(fn / 2)))] : []),
          td = fourarc_get(d, "diaphragm"), L = fourarc_get(lay, "cup_length"), zb = L - fourarc_get(d, "band_width"),
+         zc = zb - _fa_band_chamfer(d, fourarc_get(lay, "wall_out")),
          nT = len(T), nW = len(W), nB = len(B),
-         // vertex blocks: W@0, W@zb, T@zb, T@L, B@L, B@td, then each hole @0 and @td
+         // vertex blocks: W@0, W@zc, T@zb, T@L, B@L, B@td, then each hole @0 and @td
          iW0 = 0, iWb = nW, iTb = 2 * nW, iTL = 2 * nW + nT, iBL = 2 * nW + 2 * nT, iBd = iBL + nB,
          iH = [for (j = [0 : 1 : len(holes) - 1]) iBd + nB + 2 * _fa_sum([for (i = [0 : 1 : j - 1]) len(holes[i])])],
          rings_end = iBd + nB + 2 * _fa_sum([for (h = holes) len(h)]),
          // without a centre hole the bottom and top sectors meet at a vertex on the axis
          axis = (centre > 0 || bolts == 0) ? [] : [[0, 0, 0], [0, 0, td]],
-         points = concat(_fa_at(W, 0), _fa_at(W, zb), _fa_at(T, zb), _fa_at(T, L), _fa_at(B, L), _fa_at(B, td),
+         points = concat(_fa_at(W, 0), _fa_at(W, zc), _fa_at(T, zb), _fa_at(T, L), _fa_at(B, L), _fa_at(B, td),
                          [for (h = holes) each concat(_fa_at(h, 0), _fa_at(h, td))], axis),
          hole_rings = [for (j = [0 : 1 : len(holes) - 1]) [iH[j], len(holes[j])]],
          up_hole_rings = [for (j = [0 : 1 : len(holes) - 1]) [iH[j] + len(holes[j]), len(holes[j])]],
          walls = concat(_fa_wall(iW0, iWb, nW, true), _fa_wall(iTb, iTL, nT, true), _fa_wall(iBd, iBL, nB, false),
                         [for (r = hole_rings) each _fa_wall(r[0], r[0] + r[1], r[1], false)]),
-         bottom = _fa_disc_faces(iW0, nW, hole_rings, bolts, rings_end),
+         bottom = _fa_disc_faces(iW0, fn, hole_rings, bolts, rings_end, pos),
          diaphragm_top = _fa_disc_faces(iBd, nB, up_hole_rings, bolts, rings_end + 1),
-         step = _fa_annulus_faces(iTb, T, iWb, W),
+         chamfer = _fa_loft_faces(iWb, W, iTb, T),  // the band's underside, W@zc up to T@zb
          top = _fa_annulus_faces(iTL, T, iBL, B),
-         ccw = concat(walls, [for (f = bottom) _fa_reverse(f)], diaphragm_top, [for (f = step) _fa_reverse(f)], top))
+         ccw = concat(walls, [for (f = bottom) _fa_reverse(f)], diaphragm_top, chamfer, top))
     [points, [for (f = ccw) _fa_reverse(f)]];
 
 module fourarc_flex_spline(d) {
@@ -1919,6 +1925,45 @@ function _fa_hole_loop(i0, n, k) = [for (m = [0 : n]) i0 + (k - m + n) % n];
 function _fa_nearest_angle(ring, a) =
     let (d = [for (p = ring) abs(_fa_mod(atan2(p[1], p[0]) - a + 180, 360) - 180)]) search(min(d), d)[0];
 
+// height of the flex band's underside chamfer, mm: the largest radial step from the wall's polygon edge
+// (cos(180 / fn) of its radius) to the tooth tips, over tan(_FA_CHAMFER_DEG) (parts/drive.py band_chamfer)
+function _fa_band_chamfer(d, wall_out) =
+    (max([for (p = fourarc_flex_outline(d)) norm(p)]) - wall_out * cos(180 / fourarc_get(d, "fn"))) / tan(_FA_CHAMFER_DEG);
+
+// [points, pos]: circle(d = dia, $fn = n) with a vertex added on its edges at each polar angle of `angles`
+// (degrees; those within 1e-9 rad of a vertex add none), in angle order, and pos[i] = the index of circle
+// vertex i (pos[n] = the point count).  Twin of parts/mesh.py ring_with_angles.
+function _fa_ring_with_angles(dia, n, angles) =
+    let (ring = _fa_circle(dia, n),
+         a = [for (t = angles) let (u = _fa_mod(t, 360), f = u * n / 360)
+                  if (abs(f - round(f)) * 2 * PI / n > 1e-9) u],
+         s = len(a) == 0 ? 0 : search(min(a), a)[0],
+         na = len(a),
+         sorted = [for (k = [0 : 1 : na - 1]) a[(s + k) % na]],  // a star-shaped outline's angles, rotated to start at the least
+         added = function (u) let (k = floor(u * n / 360) % n, p = ring[k], e = ring[(k + 1) % n] - p,
+                                   dir = [cos(u), sin(u)], t = (p[0] * e[1] - p[1] * e[0]) / (dir[0] * e[1] - dir[1] * e[0]))
+                              t * dir,
+         // merge the circle's angles 360 i / n with the sorted added ones (the circle's first on a tie)
+         walk = [for (st = [0, 0]; st[0] + st[1] < n + na;
+                      st = (st[0] < n && (st[1] >= na || 360 * st[0] / n <= sorted[st[1]])) ? [st[0] + 1, st[1]] : [st[0], st[1] + 1])
+                 (st[0] < n && (st[1] >= na || 360 * st[0] / n <= sorted[st[1]])) ? [ring[st[0]], true] : [added(sorted[st[1]]), false]],
+         pos = concat([for (m = [0 : len(walk) - 1]) if (walk[m][1]) m], [len(walk)]))
+    [[for (w = walk) w[0]], pos];
+
+// the ruled side from ring `lo` (indices from i_lo) to ring `up` (from i_up), both counter-clockwise and
+// star-shaped about the axis, as triangles counter-clockwise from outside: from polar angle 0 each triangle
+// advances the ring whose next point has the smaller angle (`lo` on a tie).  Twin of parts/mesh.py loft_walls.
+function _fa_loft_faces(i_lo, lo, i_up, up) =
+    let (n_lo = len(lo), n_up = len(up),
+         a_lo = [for (p = lo) _fa_mod(atan2(p[1], p[0]), 360)], a_up = [for (p = up) _fa_mod(atan2(p[1], p[0]), 360)],
+         s_lo = search(min(a_lo), a_lo)[0], s_up = search(min(a_up), a_up)[0],
+         key_lo = function (k) k >= n_lo ? a_lo[s_lo] + 360 : a_lo[(s_lo + k) % n_lo],
+         key_up = function (k) k >= n_up ? a_up[s_up] + 360 : a_up[(s_up + k) % n_up],
+         L = function (k) i_lo + (s_lo + k) % n_lo, U = function (k) i_up + (s_up + k) % n_up,
+         lower = function (st) st[0] < n_lo && (st[1] >= n_up || key_lo(st[0] + 1) <= key_up(st[1] + 1)))
+    [for (st = [0, 0]; st[0] + st[1] < n_lo + n_up; st = lower(st) ? [st[0] + 1, st[1]] : [st[0], st[1] + 1])
+        lower(st) ? [L(st[0]), L(st[0] + 1), U(st[1])] : [L(st[0]), U(st[1] + 1), U(st[1])]];
+
 // region between an outer ring (i_out, points out) and an inner ring (i_in, points inn), both
 // counter-clockwise: two polygons, counter-clockwise seen from +z, split by bridges near 0 and 180 degrees
 function _fa_annulus_faces(i_out, out, i_in, inn) =
@@ -1932,20 +1977,22 @@ function _fa_annulus_faces(i_out, out, i_in, inn) =
 // at 360 k / bolts degrees, rings [[index, 24], ...]) and a centre hole (last ring, or none: then the
 // sectors meet at the vertex `origin`), as simple polygons counter-clockwise seen from +z: sectors cut
 // along the rays through the bolt holes' centres (and through 180 degrees when one ray would not split)
-function _fa_disc_faces(i_out, n, rings, bolts, origin) =
+function _fa_disc_faces(i_out, n, rings, bolts, origin, pos = undef) =
     let (has_centre = len(rings) > bolts, nc = has_centre ? rings[bolts][1] : 1,
+         // the outer ring may carry extra vertices on its edges: circle vertex i is ring point at(i)
+         np = is_undef(pos) ? n : pos[n], at = function (i) is_undef(pos) ? i : pos[i],
          rays = bolts >= 2 ? [for (k = [0 : bolts - 1]) [360 * k / bolts, k]]
               : bolts == 1 ? [[0, 0], [180, -1]] : [[0, -1], [180, -1]],
          m = len(rays),
          hole = function (k, from) [for (s = [0 : 12]) rings[k][0] + (from - s + 48) % 24],  // clockwise half
          h_out = function (a) round(a / 15) % 24)
-    (bolts == 0 && !has_centre) ? [[for (i = [0 : n - 1]) i_out + i]]
+    (bolts == 0 && !has_centre) ? [[for (i = [0 : np - 1]) i_out + i]]
     : [for (r = [0 : m - 1])
           let (a0 = rays[r][0], a1 = r + 1 < m ? rays[r + 1][0] : rays[0][0] + 360,
                k0 = rays[r][1], k1 = r + 1 < m ? rays[r + 1][1] : rays[0][1],
                io0 = round(a0 * n / 360), io1 = round(a1 * n / 360),
                ic0 = round(a0 * nc / 360), ic1 = round(a1 * nc / 360))
-          concat([for (i = [io0 : io1]) i_out + i % n],
+          concat([for (i = [at(io0) : at(io1)]) i_out + i % np],
                  k1 >= 0 ? hole(k1, h_out(a1)) : [],
                  has_centre ? [for (j = [ic1 : -1 : ic0]) rings[bolts][0] + j % nc] : [origin],
                  k0 >= 0 ? hole(k0, h_out(a0) + 12) : [])];
@@ -2110,6 +2157,14 @@ function fourarc_output_stack(d, lay = undef) =
                hub_r = bolt_r - hole_r - 1, pitch_d = 2 * (hub_r + 0.25 * ball))
           assert(hub_r - groove + 0.25 * ball >= centre_r + 2,
                  "centre_hole: the race's hub groove leaves under 2 mm round the centre hole")
+          // the load's four tapped holes in the hub face cut neither the centre hole nor each other (parts/drive.py)
+          let (load_r = 0.5 * (hub_r - groove + 0.25 * ball + centre_r), tap_r = 0.5 * g("tap_hole"))
+          assert(centre_r <= 0 || load_r - tap_r - centre_r > 0,
+                 str("centre_hole: the load's ", g("tap_hole"), " mm tapped holes on the output hub's ", 2 * load_r,
+                     " mm circle cut into the ", 2 * centre_r, " mm centre hole"))
+          assert(_FA_SQRT2 * load_r - 2 * tap_r > 0,
+                 str("output_bolt_circle: the load's four ", g("tap_hole"), " mm tapped holes on the output hub's ",
+                     2 * load_r, " mm circle cut into each other"))
           let (z_bearing = z_disc_top + _FA_AXIAL_GAP, z_c = z_bearing + _FA_RACE_LAND + groove,
                count = floor(PI * pitch_d / (1.05 * ball)),
                race = [ball, pitch_d, groove, z_c, count],

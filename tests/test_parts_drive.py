@@ -81,16 +81,65 @@ def test_shaft_bores(kind):
 
 
 def test_flex_mesh_volume_is_the_sum_of_its_layers():
+    """Prisms by area times height; the band's lofted underside by Simpson's rule, exact for a ruled
+    surface of triangles (its section area is quadratic in z), with the mid-section sliced from the mesh."""
     d = Design(validate({}))
     lay, parts = drive.build_parts(d)
     flex = parts[1]
     import shapely
+    import trimesh
     from fourarc.geometry.outlines import flex_outline
+    from stl import slice_polygons
     teeth = shapely.Polygon(flex_outline(d)).area
     fn = d.inputs["fn"]
     circ = lambda dia, n=fn: shapely.Polygon(csg.circle_points(dia, n)).area  # noqa: E731
     bore, wall = circ(2 * fits.perimeter_true_radius(lay.wall_in, fn)), circ(2 * lay.wall_out)
     holes = circ(10.0, fn // 2) + 6 * circ(3.4, 24)
     t, L, bw = 3.0, lay.cup_length, 10.0
-    expected = t * (wall - holes) + (L - bw - t) * (wall - bore) + bw * (teeth - bore)
-    assert measure.predict(flex, fn).volume == pytest.approx(expected, rel=1e-9)
+    c = drive.band_chamfer(d, lay.wall_out)
+    mesh = trimesh.Trimesh(flex.body.vertices, flex.body.faces, process=False)
+    mid = slice_polygons(mesh, L - bw - 0.5 * c)[0].area  # the section, less the bore
+    expected = (t * (wall - holes) + (L - bw - c - t) * (wall - bore) + bw * (teeth - bore)
+                + c / 6.0 * ((wall - bore) + 4.0 * mid + (teeth - bore)))
+    assert measure.predict(flex, fn).volume == pytest.approx(expected, rel=1e-7)
+
+
+@pytest.mark.parametrize("kw", [{}, {"tooth": "cycloid", "fn": 48},
+                                {"df": 30.0, "zc": 44, "zf": 40, "h": 1.1, "wall": 0.8, "output_bearing": "bb6",
+                                 "centre_hole": 1.8, "output_bolt_circle": 17.5}])
+def test_flex_spline_prints_without_supports(kw):
+    """Standing on its diaphragm, no face but the bed leans over 45 degrees: the band's underside is a
+    chamfer at CHAMFER_DEG (it was a flat 1.7 mm ledge, which tests/stl.py overhang_regions flagged)."""
+    import numpy as np
+    import trimesh
+    from stl import overhang_regions
+    d = Design(validate(kw))
+    lay, parts = drive.build_parts(d)
+    body = parts[1].body
+    mesh = trimesh.Trimesh(body.vertices, body.faces, process=False)
+    assert mesh.is_watertight and mesh.is_winding_consistent and mesh.body_count == 1
+    assert overhang_regions(mesh) == []
+    on_bed = np.all(np.abs(mesh.triangles[:, :, 2]) < 1e-9, axis=1)
+    steepest = np.degrees(np.arcsin(-mesh.face_normals[~on_bed, 2].min()))
+    assert steepest == pytest.approx(drive.CHAMFER_DEG, abs=0.05)  # the chamfer, and nothing steeper
+    # the toothed length stays band_width; the chamfer sits below it, as tall as the largest radial step needs
+    teeth_z = mesh.vertices[np.hypot(*mesh.vertices[:, :2].T) > lay.wall_out + 1e-6, 2]
+    c = drive.band_chamfer(d, lay.wall_out)
+    assert teeth_z.max() == pytest.approx(lay.cup_length)
+    assert teeth_z.min() == pytest.approx(lay.cup_length - d.inputs["band_width"])
+    tips = np.hypot(*mesh.vertices[:, :2].T).max()
+    assert c * math.tan(math.radians(drive.CHAMFER_DEG)) >= tips - lay.wall_out
+
+
+def test_small_printed_race_refuses_load_holes_that_cut_the_centre_hole():
+    """It raised shapely's GEOSException (the output flange's face could not be triangulated)."""
+    small = {"df": 30.0, "zc": 44, "zf": 40, "h": 1.1, "wall": 0.8, "output_bearing": "bb6"}
+    with pytest.raises(ParamError) as err:
+        build(**small, centre_hole=4.0)
+    assert err.value.param == "centre_hole" and "cut into" in str(err.value)
+    with pytest.raises(ParamError) as err:
+        build(**small, centre_hole=0.0)
+    assert err.value.param == "output_bolt_circle"
+    lay, parts = build(**small, centre_hole=4.0, output_bolt_circle=19.0)  # a wider hub takes them
+    out = lay.output
+    assert 0.5 * (out.load_bolt_circle - 2.9 - 4.0) > 0.0

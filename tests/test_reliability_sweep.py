@@ -12,7 +12,7 @@ import os
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from fourarc.build import generate_files
@@ -64,7 +64,10 @@ def designs(draw):
         "tooth": tooth, "flex_tooth": draw(st.sampled_from(["involute", "cycloid"])),
         "addendum": addendum, "dedendum": dedendum, "rolling_radius": 0.5 * max(addendum, dedendum) + 0.02,
         "pressure_angle": draw(st.sampled_from([20.0, 25.0])), "bearing": bearing, "band_width": band,
-        "centre_hole": round(0.06 * df, 1), "output_bolt_circle": round(0.6 * (df - wall), 1),
+        # mostly the maker's proportions; sometimes a wide centre hole or the default bolt circle, where a
+        # small printed race's hub has no room for the load's tapped holes (refused, naming the parameter)
+        "centre_hole": round(draw(st.sampled_from([0.06, 0.06, 0.06, 0.14])) * df, 1),
+        "output_bolt_circle": draw(st.sampled_from([round(0.6 * (df - wall), 1)] * 3 + [None])),
         "output_bearing": "bb6" if df < 70 else draw(st.sampled_from(["auto", "bb6"])),
         "shaft": draw(st.sampled_from(["d_flat", "round", "keyed"])),
         "fn": draw(st.sampled_from([48, 64, 96])),
@@ -74,6 +77,9 @@ def designs(draw):
 @settings(max_examples=SWEEP, derandomize=True, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(values=designs())
+# the corner that raised shapely's GEOSException: a df 30 mm bb6 race whose hub is too small for the load's holes
+@example(values={"df": 30.0, "zc": 44, "zf": 40, "h": 1.1, "wall": 0.8, "output_bearing": "bb6", "centre_hole": 4.0})
+@example(values={"df": 30.0, "zc": 44, "zf": 40, "h": 1.1, "wall": 0.8, "output_bearing": "bb6", "centre_hole": 0.0})
 def test_random_designs_build_and_render(values, tmp_path_factory):
     design = Design(validate(values))
     try:
@@ -81,8 +87,14 @@ def test_random_designs_build_and_render(values, tmp_path_factory):
     except ParamError as err:  # a tooth form that cannot exist (pointed, crossing flanks, no room for
         # its corner radii: a root land of a few um takes no fillet) is rejected, naming the parameter
         assume(err.param.startswith(("addendum", "dedendum", "rolling", "tip_radius", "root_fillet")) is False)
+    try:
+        files = generate_files(design, "sweep")
+    except ParamError as err:  # the load's holes in a small race's hub: a one-line refusal, no crash
+        assert err.param in ("centre_hole", "output_bolt_circle"), (str(err), values)
+        assert "\n" not in str(err) and "cut into" in str(err), (str(err), values)
+        return
     folder = tmp_path_factory.mktemp("sweep")
-    for name, text in generate_files(design, "sweep").items():
+    for name, text in files.items():
         (folder / name).write_text(text)
     _, parts = drive.build_parts(design)
     fn = design.inputs["fn"]

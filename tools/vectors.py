@@ -115,6 +115,10 @@ REFUSALS: tuple[tuple[dict[str, Any], str], ...] = (
     ({"tooth": "involute", "lambda": 1.1, "housing_wall": 3.0, "housing_bolt_hole": 2.0, "mount_bolt_hole": 2.0},
      "thinner than 2 mm"),
     ({"tooth": "involute", "output_bearing": "bb6", "centre_hole": 30.0, "output_bolt_circle": 40.0}, "hub groove"),
+    ({"df": 30.0, "zc": 44, "zf": 40, "h": 1.1, "wall": 0.8, "output_bearing": "bb6", "centre_hole": 4.0},
+     "cut into the"),
+    ({"df": 30.0, "zc": 44, "zf": 40, "h": 1.1, "wall": 0.8, "output_bearing": "bb6", "centre_hole": 0.0},
+     "cut into each other"),
     ({"tooth": "involute", "band_width": 30.0, "diaphragm": 1.0, "cup_length": 33.0, "flange_thickness": 2.0},
      "too short for its tapped holes"),
 )

@@ -155,6 +155,7 @@ class Prism:
     z1: float
     outline: NDArray
     holes: tuple[NDArray, ...] = ()
+    top: NDArray | None = None  # the outline at z1 when it differs (a loft, paired by polar angle: mesh.loft_walls)
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,7 @@ from ..params.schema import ParamError, Shaft
 from . import csg, limits
 from ..params.bearings import BEARINGS_618
 from . import measure
-from .mesh import radial_hole_mesh, stack_mesh, subtract
+from .mesh import radial_hole_mesh, ring_with_angles, stack_mesh, subtract
 from .output import OutputStack, end_cover, housing, output_flange, output_stack
 
 #: NEMA 17: 31 mm bolt square, 22 mm pilot.
@@ -38,6 +38,8 @@ NEMA17_BOLT_SQUARE = 31.0
 PART_NAMES = ("wave_generator", "flex_spline", "circular_spline", "motor_mount", "housing",
               "output_flange", "end_cover")
 CAM_SEGMENTS = 360
+#: The flex band's underside leans at most this from vertical, degrees (slicers print 45 unsupported).
+CHAMFER_DEG = 40.0
 MOTOR_SCREW_HEAD = limits.M3_HEAD[1]  # the motor screws' heads stand this high on the plate, mm
 
 
@@ -63,12 +65,13 @@ def layout(design: Design) -> Layout:
     p = design.params
     R, wall = design.cam.R, p.wall
     cup = p.cup_length if p.cup_length is not None else 0.8 * p.df
-    if cup < p.band_width + p.diaphragm + 2.0:
-        raise ParamError("cup_length", f"{cup:.1f} mm leaves no wall between band and diaphragm "
-                         f"(needs > {p.band_width + p.diaphragm + 2.0:.1f} mm)")
     wall_in = R - 0.5 * wall
     root = R + design.flex_root_offset
     wall_out = min(R + 0.5 * wall, root - 0.02)  # keep the cup wall strictly under the roots
+    least = p.band_width + band_chamfer(design, wall_out) + p.diaphragm + 2.0
+    if cup < least:
+        raise ParamError("cup_length", f"{cup:.1f} mm leaves no wall between band (with its chamfer) and "
+                         f"diaphragm (needs > {least:.1f} mm)")
     cam_offset, bearing_width = _cam_offset(design)
     centre = p.centre_hole
     if centre > 2.0 * wall_in - 2.0:
@@ -100,7 +103,25 @@ def layout(design: Design) -> Layout:
     lay = Layout(cup_length=cup, wall_in=wall_in, wall_out=wall_out, bolt_circle=bolt_circle,
                  cam_offset=cam_offset, housing_d=housing_d, housing_bolt_circle=housing_bolt_circle,
                  band_z=p.mount_thickness + p.head_clearance, bearing_width=bearing_width)
-    return dataclasses.replace(lay, output=output_stack(design, lay))
+    out = output_stack(design, lay)
+    _check_load_holes(design, out)
+    return dataclasses.replace(lay, output=out)
+
+
+def _check_load_holes(design: Design, out: OutputStack) -> None:
+    """The load's four tapped holes in the output hub's face (on ``out.load_bolt_circle``) must not cut
+    into the centre hole or into each other: on a small printed race (bb6) the hub is only a few mm wide,
+    and crossing holes leave no face to build (shapely cannot triangulate it)."""
+    p = design.params
+    r, hole_r, centre_r = 0.5 * out.load_bolt_circle, 0.5 * p.tap_hole, 0.5 * p.centre_hole
+    if p.centre_hole > 0 and r - hole_r - centre_r <= 0.0:
+        raise ParamError("centre_hole", f"the load's {p.tap_hole:g} mm tapped holes on the output hub's "
+                         f"{out.load_bolt_circle:.1f} mm circle cut into the {p.centre_hole:g} mm centre hole; "
+                         "use a smaller centre hole or a larger output_bolt_circle")
+    if math.sqrt(2.0) * r - 2.0 * hole_r <= 0.0:
+        raise ParamError("output_bolt_circle", f"the load's four {p.tap_hole:g} mm tapped holes on the output "
+                         f"hub's {out.load_bolt_circle:.1f} mm circle cut into each other; use a larger "
+                         "output_bolt_circle")
 
 
 def _cam_offset(design: Design) -> tuple[float, float]:
@@ -204,25 +225,50 @@ def wave_generator(design: Design, lay: Layout) -> csg.Part:
                            "with `fourarc build --set ...`.",), color="silver")
 
 
-def flex_spline(design: Design, lay: Layout) -> csg.Part:
-    """Cup: diaphragm (on the bed), thin wall, toothed band at the open end (on top).
+def band_chamfer(design: Design, wall_out: float) -> float:
+    """Height of the flex band's underside chamfer, mm: a loft from the cup wall's outer circle up to
+    the tooth outline, under the toothed ``band_width`` (which keeps its length).
 
-    One polyhedron built from stacked prisms; print-oriented with the diaphragm down.
+    Printed standing on the diaphragm, the band would otherwise start on a flat ledge (wall to
+    tooth tips). The loft leans at most :data:`CHAMFER_DEG` from vertical: its height is the
+    largest radial step (tooth tip over the wall polygon's edge, at cos(pi / fn) of its radius)
+    over tan(CHAMFER_DEG). Full-depth teeth (the effective face width) start at the band's
+    lower face, ``cup_length - band_width`` from the bed; the chamfer stiffens the wall below it.
+    """
+    tips = float(np.hypot(*outlines.flex_outline(design).T).max())
+    step = tips - wall_out * math.cos(math.pi / design.params.fn)
+    return step / math.tan(math.radians(CHAMFER_DEG))
+
+
+def _layer(q: csg.Prism) -> tuple:
+    """A prism as :func:`stack_mesh` takes it (four items when its outline changes: a loft)."""
+    bottom = ShapelyPolygon(q.outline, q.holes)
+    return (q.z0, q.z1, bottom) if q.top is None else (q.z0, q.z1, bottom, ShapelyPolygon(q.top, q.holes))
+
+
+def flex_spline(design: Design, lay: Layout) -> csg.Part:
+    """Cup: diaphragm (on the bed), thin wall, chamfer, toothed band at the open end (on top).
+
+    One polyhedron built from stacked prisms and the band's lofted underside (:func:`band_chamfer`);
+    print-oriented with the diaphragm down, no overhang over 45 degrees.
     """
     p = design.params
     fn = p.fn
     teeth = outlines.flex_outline(design)
     bore = csg.circle_points(2.0 * fits.perimeter_true_radius(lay.wall_in, fn), fn)  # the cam's perimeter
-    wall_ring = csg.circle_points(2.0 * lay.wall_out, fn)
+    # the wall's circle, with a vertex below each tooth-outline point: the band's loft pairs them radially
+    wall_ring = ring_with_angles(csg.circle_points(2.0 * lay.wall_out, fn), np.arctan2(teeth[:, 1], teeth[:, 0]))
     holes = [csg.circle_points(p.centre_hole, max(24, fn // 2))] if p.centre_hole > 0 else []
     holes += csg.ring_of_circles(p.output_bolts, lay.bolt_circle, p.output_bolt_hole)
     t_d, L, bw = p.diaphragm, lay.cup_length, p.band_width
+    z_chamfer = L - bw - band_chamfer(design, lay.wall_out)
     layers = (
         csg.Prism(0.0, t_d, wall_ring, tuple(holes)),
-        csg.Prism(t_d, L - bw, wall_ring, (bore,)),
+        csg.Prism(t_d, z_chamfer, wall_ring, (bore,)),
+        csg.Prism(z_chamfer, L - bw, wall_ring, (bore,), top=teeth),  # the band's underside, printable
         csg.Prism(L - bw, L, teeth, (bore,)),
     )
-    vertices, faces = stack_mesh([(q.z0, q.z1, ShapelyPolygon(q.outline, q.holes)) for q in layers])
+    vertices, faces = stack_mesh([_layer(q) for q in layers])
     return csg.Part("flex_spline", "flex spline (cup, diaphragm on the bed)",
                     csg.Mesh("flex_spline", vertices, faces, layers), (),
                     notes=("One polyhedron: its holes and teeth are baked; change them with "

@@ -18,22 +18,81 @@ from numpy.typing import NDArray
 from shapely.geometry import Polygon
 from shapely.geometry.polygon import orient
 
-Layer = tuple[float, float, Polygon]
+Layer = tuple[float, float, Polygon]  # or (z0, z1, polygon at z0, polygon at z1): a lofted layer
 
 
 def _walls(poly: Polygon, z0: float, z1: float) -> NDArray:
     """Side triangles of every ring, outward facing, shape (k, 3, 3)."""
-    out = []
-    for ring in (poly.exterior, *poly.interiors):
-        p = np.asarray(ring.coords)[:-1]
-        q = np.roll(p, -1, axis=0)
-        a0 = np.column_stack([p, np.full(len(p), z0)])
-        b0 = np.column_stack([q, np.full(len(p), z0)])
-        a1 = np.column_stack([p, np.full(len(p), z1)])
-        b1 = np.column_stack([q, np.full(len(p), z1)])
-        out.append(np.stack([a0, b0, b1], axis=1))
-        out.append(np.stack([a0, b1, a1], axis=1))
-    return np.concatenate(out)
+    return np.concatenate([_ring_walls(ring, z0, z1) for ring in (poly.exterior, *poly.interiors)])
+
+
+def _ring_walls(ring, z0: float, z1: float) -> NDArray:
+    """Side triangles of one ring (oriented as in an oriented polygon: holes clockwise), shape (k, 3, 3)."""
+    p = np.asarray(ring.coords)[:-1]
+    q = np.roll(p, -1, axis=0)
+    a0 = np.column_stack([p, np.full(len(p), z0)])
+    b0 = np.column_stack([q, np.full(len(p), z0)])
+    a1 = np.column_stack([p, np.full(len(p), z1)])
+    b1 = np.column_stack([q, np.full(len(p), z1)])
+    return np.concatenate([np.stack([a0, b0, b1], axis=1), np.stack([a0, b1, a1], axis=1)])
+
+
+def _polar_order(ring: NDArray) -> tuple[NDArray, NDArray]:
+    """A ring (counter-clockwise, star-shaped about the axis) from its vertex of least polar angle in
+    [0, 2 pi), closed (first vertex repeated), and those angles unwrapped (the last one + 2 pi)."""
+    a = np.mod(np.arctan2(ring[:, 1], ring[:, 0]), 2.0 * np.pi)
+    start = int(np.argmin(a))
+    order = np.roll(np.arange(len(ring)), -start)
+    angles = a[order]
+    return ring[np.append(order, order[0])], np.append(angles, angles[0] + 2.0 * np.pi)
+
+
+def ring_with_angles(ring: NDArray, angles: NDArray, tol: float = 1e-9) -> NDArray:
+    """A circle polygon (vertex i at 2 pi i / n, as :func:`fourarc.parts.csg.circle_points`) with a vertex
+    added on its edges at each polar angle of ``angles`` (radians), the same region: a loft from it
+    then pairs each point of the other ring with one straight below it. Angles within ``tol`` of
+    an existing vertex add none. scad/fourarc.scad's ``_fa_ring_with_angles`` is the twin."""
+    n = len(ring)
+    a = np.mod(np.asarray(angles, float), 2.0 * np.pi)
+    frac = a * n / (2.0 * np.pi)
+    k = np.floor(frac).astype(int) % n
+    keep = (np.abs(frac - np.round(frac)) * 2.0 * np.pi / n > tol)
+    a, k = a[keep], k[keep]
+    p, q = ring[k], ring[(k + 1) % n]
+    d = np.column_stack([np.cos(a), np.sin(a)])
+    # the ray t d meets the chord p + u (q - p): t = cross(p, q - p) / cross(d, q - p)
+    e = q - p
+    t = (p[:, 0] * e[:, 1] - p[:, 1] * e[:, 0]) / (d[:, 0] * e[:, 1] - d[:, 1] * e[:, 0])
+    key = np.concatenate([np.arange(n) * 2.0 * np.pi / n, a])
+    points = np.vstack([ring, t[:, None] * d])
+    return points[np.argsort(key, kind="stable")]
+
+
+def loft_walls(lower: NDArray, upper: NDArray, z0: float, z1: float) -> NDArray:
+    """The ruled side from ring ``lower`` at z0 to ring ``upper`` at z1, outward facing, shape (k, 3, 3).
+
+    Both rings counter-clockwise and star-shaped about the axis (polar angle increasing along
+    them). Points pair by polar angle: walking both rings from angle 0, each triangle advances
+    the ring whose next point has the smaller angle (the lower ring first on a tie), so every
+    triangle spans about one vertex gap and no vertex is added. Its slope from vertical is then
+    at most atan(radial step / (z1 - z0)). :func:`fourarc_loft_faces` in scad/fourarc.scad is the twin.
+    """
+    lo, a_lo = _polar_order(np.asarray(lower, float))
+    up, a_up = _polar_order(np.asarray(upper, float))
+    if np.any(np.diff(a_lo) < 0.0) or np.any(np.diff(a_up) < 0.0):
+        raise ValueError("a lofted layer's outlines must be star-shaped about the axis")
+    n_lo, n_up = len(lo) - 1, len(up) - 1
+    # the merged walk: n_lo lower steps and n_up upper steps, ordered by the angle each step reaches
+    keys = np.concatenate([a_lo[1:], a_up[1:]])
+    is_upper = np.concatenate([np.zeros(n_lo, bool), np.ones(n_up, bool)])
+    walk = is_upper[np.argsort(keys, kind="stable")]
+    i = np.concatenate([[0], np.cumsum(~walk)])[:-1]  # lower index before each step
+    j = np.concatenate([[0], np.cumsum(walk)])[:-1]
+    at = lambda ring, k, z: np.column_stack([ring[k], np.full(len(k), z)])  # noqa: E731
+    lo_steps, up_steps = ~walk, walk
+    tri_lo = np.stack([at(lo, i[lo_steps], z0), at(lo, i[lo_steps] + 1, z0), at(up, j[lo_steps], z1)], axis=1)
+    tri_up = np.stack([at(lo, i[up_steps], z0), at(up, j[up_steps] + 1, z1), at(up, j[up_steps], z1)], axis=1)
+    return np.concatenate([tri_lo, tri_up])
 
 
 def _cap(region, z: float, up: bool) -> NDArray:
@@ -55,14 +114,22 @@ def _cap(region, z: float, up: bool) -> NDArray:
 def stack_mesh(layers: Sequence[Layer], weld: float = 1e-7) -> tuple[NDArray, NDArray]:
     """Vertices (n, 3) and triangles (m, 3), counter-clockwise seen from outside.
 
-    Raises ValueError when two consecutive layers' boundaries cross (the
+    A layer of four items is lofted: its outline at z1 differs from the one at z0 (same holes),
+    and its side is :func:`loft_walls`. Raises ValueError when two consecutive layers' boundaries cross (the
     mesh would not close).
     """
-    layers = [(z0, z1, orient(p, 1.0)) for z0, z1, p in layers]
-    tris = [_cap(layers[0][2], layers[0][0], up=False), _cap(layers[-1][2], layers[-1][1], up=True)]
-    for (z0, z1, poly) in layers:
-        tris.append(_walls(poly, z0, z1))
-    for (_, z, lower), (_, _, upper) in zip(layers, layers[1:]):
+    layers = [(q[0], q[1], orient(q[2], 1.0), orient(q[-1], 1.0)) for q in layers]
+    tris = [_cap(layers[0][2], layers[0][0], up=False), _cap(layers[-1][3], layers[-1][1], up=True)]
+    for (z0, z1, poly, top) in layers:
+        if top is poly or top.equals(poly):
+            tris.append(_walls(poly, z0, z1))
+            continue
+        if len(top.interiors) != len(poly.interiors) or not all(
+                a.equals(b) for a, b in zip(poly.interiors, top.interiors)):
+            raise ValueError("a lofted layer must keep its holes")
+        tris.append(loft_walls(np.asarray(poly.exterior.coords)[:-1], np.asarray(top.exterior.coords)[:-1], z0, z1))
+        tris += [_ring_walls(ring, z0, z1) for ring in poly.interiors]
+    for (_, z, _, lower), (_, _, upper, _) in zip(layers, layers[1:]):
         _check_nested(lower, upper)
         tris.append(_cap(lower.difference(upper), z, up=True))
         tris.append(_cap(upper.difference(lower), z, up=False))
