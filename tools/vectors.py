@@ -103,7 +103,7 @@ REFUSALS: tuple[tuple[dict[str, Any], str], ...] = (
       "housing_bolts": 24}, "of the NEMA 17 holes"),
     ({"df": 20.0, "zc": 32, "zf": 30, "h": 1.0, "wall": 0.6, "output_bearing": "bb6", "centre_hole": 2.0,
       "housing_bolts": 24, "housing_bolt_hole": 4.0, "mount_bolt_hole": 4.0, "nema_hole": 2.0,
-      "output_bolt_hole": 2.0, "output_bolts": 3}, "do not fit on the"),
+      "output_bolt_hole": 2.0, "output_bolts": 3, "cup_length": 17.0}, "do not fit on the"),
     ({"housing_wall": 4.5}, "of the"),
     ({"mount_bolt_hole": 5.0}, "use at most"),
     ({"housing_bolt_hole": 5.0}, "use at most"),
@@ -119,7 +119,7 @@ REFUSALS: tuple[tuple[dict[str, Any], str], ...] = (
      "cut into the"),
     ({"df": 30.0, "zc": 44, "zf": 40, "h": 1.1, "wall": 0.8, "output_bearing": "bb6", "centre_hole": 0.0},
      "cut into each other"),
-    ({"tooth": "involute", "band_width": 30.0, "diaphragm": 1.0, "cup_length": 33.0, "flange_thickness": 2.0},
+    ({"tooth": "involute", "band_width": 30.0, "diaphragm": 1.0, "cup_length": 35.5, "flange_thickness": 2.0},
      "too short for its tapped holes"),
 )
 
