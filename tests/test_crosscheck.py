@@ -24,7 +24,7 @@ from fourarc.geometry.design import Design
 from fourarc.params.config import design_name, resolve
 from fourarc.params.schema import validate
 from fourarc.parts import csg, drive, measure
-from fourarc.parts.mesh import stack_mesh
+from fourarc.parts.mesh import mesh_volume, stack_mesh
 from fourarc.render import export
 
 pytest.importorskip("build123d", reason="build123d missing: pip install -e '.[cad]'")
@@ -108,10 +108,12 @@ def _default_flex():
 def test_flex_spline_with_a_missing_tooth_is_caught(tmp_path):
     design, part, solid = _default_flex()
     body = part.body
-    top = body.layers[-1]
+    top, chamfer = body.layers[-1], body.layers[-2]
     broken_outline = _without_tooth_zero(top.outline, design.inputs["zf"])
-    layers = (*body.layers[:-1], dataclasses.replace(top, outline=broken_outline))
-    vertices, faces = stack_mesh([(q.z0, q.z1, ShapelyPolygon(q.outline, q.holes)) for q in layers])
+    # the band's lofted underside loses the tooth too (its top is the band's outline)
+    layers = (*body.layers[:-2], dataclasses.replace(chamfer, top=broken_outline),
+              dataclasses.replace(top, outline=broken_outline))
+    vertices, faces = stack_mesh([drive._layer(q) for q in layers])
     broken = dataclasses.replace(part, body=csg.Mesh(body.name, vertices, faces, layers))
     scad = tmp_path / "flex_spline.scad"
     scad.write_text(openscad.part_file(broken, "broken", "one tooth missing", summary_lines(design),
@@ -119,8 +121,9 @@ def test_flex_spline_with_a_missing_tooth_is_caught(tmp_path):
     mesh = crosscheck.load_stl(export(scad, tmp_path / "flex_spline.stl").path)
 
     check = crosscheck.compare(part, mesh, design.inputs["fn"], crosscheck.Tolerances(), solid=solid)
-    tooth_volume = (ShapelyPolygon(top.outline).area - ShapelyPolygon(broken_outline).area) * (top.z1 - top.z0)
-    assert tooth_volume > 0.5  # a real tooth, mm^3
+    tooth_volume = mesh_volume(body.vertices, body.faces) - mesh_volume(vertices, faces)  # band and chamfer
+    band_only = (ShapelyPolygon(top.outline).area - ShapelyPolygon(broken_outline).area) * (top.z1 - top.z0)
+    assert band_only > 0.5 and band_only < tooth_volume < 1.2 * band_only  # a real tooth, mm^3
     assert not check.ok
     assert any("symmetric difference" in f for f in check.failures)
     # the check measures the missing tooth itself, not some artefact

@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from conftest import EXAMPLES
@@ -143,3 +144,17 @@ def test_small_printed_race_refuses_load_holes_that_cut_the_centre_hole():
     lay, parts = build(**small, centre_hole=4.0, output_bolt_circle=19.0)  # a wider hub takes them
     out = lay.output
     assert 0.5 * (out.load_bolt_circle - 2.9 - 4.0) > 0.0
+
+
+@pytest.mark.parametrize("kw", [{}, {"bearing": "61814", "df": 91.0}])
+def test_wave_generator_mesh_has_no_unbridged_overhang(kw):
+    """Lying on its face, only the set-screw hole's roof faces down, and it is a bridge (2.9 mm wide)."""
+    import trimesh
+    from stl import overhang_regions
+    _, parts = drive.build_parts(Design(validate(kw)))
+    body = parts[0].body
+    mesh = trimesh.Trimesh(body.vertices, body.faces, process=False)
+    assert mesh.is_watertight and overhang_regions(mesh) == []
+    down = mesh.face_normals[:, 2] < -math.sin(math.radians(45.0))
+    roof = mesh.triangles[down & (mesh.triangles[:, :, 2].min(axis=1) > 1e-6)]
+    assert len(roof) > 0 and np.ptp(roof[:, :, 0]) <= 2.9 + 1e-6  # the hole's roof: narrower than a bridge

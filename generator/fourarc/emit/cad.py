@@ -147,22 +147,70 @@ def _extrude(region, z0: float, height: float) -> list:
     return [bd.Solid.extrude(face.translate((0.0, 0.0, z0)), (0.0, 0.0, height)) for face in region.faces()]
 
 
-def _fuse(solids: list):
+def _fuse(solids: list, glue: bool = False):
+    """The union of solids; ``glue``: they only touch face to face (stacked layers), which
+    OpenCascade's glue option fuses without intersecting every face pair."""
     bd = require_build123d()
     if len(solids) == 1:
         return solids[0]
-    fused = solids[0].fuse(*solids[1:]).clean()
+    fused = solids[0].fuse(*solids[1:], glue=glue).clean()
     found = fused.solids()
     return found[0] if len(found) == 1 else bd.Compound(list(found))
 
 
 def prism_solid(prism: csg.Prism):
-    """One layer of a stacked body: outline minus holes, extruded z0..z1."""
+    """One layer of a stacked body: outline minus holes, extruded z0..z1 (a lofted layer: :func:`loft_solid`)."""
     bd = require_build123d()
+    if prism.top is not None:
+        return loft_solid(prism)
     outer = bd.Wire.make_polygon([(x, y, 0.0) for x, y in clean_points(prism.outline)], close=True)
     inner = [bd.Wire.make_polygon([(x, y, 0.0) for x, y in clean_points(h)], close=True) for h in prism.holes]
     face = bd.Face(outer, inner)
     return bd.Solid.extrude(face.translate((0.0, 0.0, prism.z0)), (0.0, 0.0, prism.z1 - prism.z0))
+
+
+def loft_solid(prism: csg.Prism):
+    """A lofted layer (the flex band's underside) as a solid of planar triangles with shared edges:
+    the ruled side as :func:`fourarc.parts.mesh.loft_walls` pairs it (by polar angle), caps and hole
+    walls triangulated by :func:`fourarc.parts.mesh.stack_mesh`.
+
+    OpenCascade's own ruled loft through two polygons of thousands of edges takes over ten minutes,
+    and sewing twenty thousand faces minutes more, so the faces are built on shared vertices and
+    edges directly. This layer is not independent of the mesh; every other layer is.
+    """
+    bd = require_build123d()
+    from OCP.BRep import BRep_Builder
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakeVertex
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeWire
+    from OCP.gp import gp_Pnt
+    from OCP.TopoDS import TopoDS, TopoDS_Shell, TopoDS_Solid
+    from shapely.geometry import Polygon as ShapelyPolygon
+
+    from ..parts.mesh import stack_mesh
+
+    vertices, faces = stack_mesh([(prism.z0, prism.z1, ShapelyPolygon(prism.outline, prism.holes),
+                                   ShapelyPolygon(prism.top, prism.holes))])
+    verts = [BRepBuilderAPI_MakeVertex(gp_Pnt(*map(float, p))).Vertex() for p in vertices]
+    edges: dict[tuple[int, int], object] = {}
+
+    def edge(a: int, b: int):
+        key = (min(a, b), max(a, b))
+        if key not in edges:
+            edges[key] = BRepBuilderAPI_MakeEdge(verts[key[0]], verts[key[1]]).Edge()
+        e = edges[key]
+        return e if key[0] == a else TopoDS.Edge(e.Reversed())
+
+    builder = BRep_Builder()
+    shell = TopoDS_Shell()
+    builder.MakeShell(shell)
+    for a, b, c in faces:
+        wire = BRepBuilderAPI_MakeWire(edge(a, b), edge(b, c), edge(c, a)).Wire()
+        builder.Add(shell, BRepBuilderAPI_MakeFace(wire, True).Face())
+    solid = TopoDS_Solid()
+    builder.MakeSolid(solid)
+    builder.Add(solid, shell)
+    result = bd.Solid(solid)
+    return result if result.volume > 0 else bd.Solid(solid.Reversed())
 
 
 def radial_hole_solid(hole: csg.RadialHole):
@@ -187,7 +235,7 @@ def part_solid(part: csg.Part, fn: int):
     elif isinstance(body, csg.Mesh):
         if not body.layers:
             raise UnsupportedNode(f"{part.name}: a Mesh without its prism layers cannot be rebuilt in build123d")
-        solid = _fuse([prism_solid(q) for q in body.layers])
+        solid = _fuse([prism_solid(q) for q in body.layers], glue=any(q.top is not None for q in body.layers))
     else:
         raise UnsupportedNode(f"{part.name}: cannot build a {type(body).__name__} body in build123d")
     cuts = body.cuts if isinstance(body, csg.Mesh) else ()  # holes the mesh already has, cut again here
