@@ -1652,7 +1652,7 @@ module fourarc_wave_generator(d) {
 }
 
 // Function&Module: fourarc_flex_spline()
-// Synopsis: The flex-spline cup as one polyhedron: diaphragm on the bed, thin wall, toothed band on top.
+// Synopsis: The flex-spline cup as one polyhedron: diaphragm on the bed, thin wall, chamfer, toothed band on top.
 // Usage: As a module
 //   fourarc_flex_spline(design);
 // Usage: As a function
@@ -1663,6 +1663,10 @@ module fourarc_wave_generator(d) {
 //   toothed band, the bore and the diaphragm holes, joined by quads, and
 //   caps split into simple polygons along radial bridges (sectors through the
 //   bolt holes), so the mesh is closed for CGAL: booleans with it keep it.
+//   Below the toothed band_width, the band's underside is a loft from the
+//   wall's circle up to the tooth outline, paired by polar angle
+//   (_fa_loft_faces), leaning _FA_CHAMFER_DEG from vertical: the cup prints
+//   standing on its diaphragm with no overhang over 45 degrees.
 //   The function's faces are clockwise seen from outside, as polyhedron() wants.
 // Arguments:
 //   design = from fourarc_design()

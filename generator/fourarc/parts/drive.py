@@ -7,7 +7,8 @@ teeth from there to the top of the toothed band; the band and the cam sit
 flex cup opens downward, its diaphragm on top. Every part is a single
 linear_extrude of a 2-D shape (fast in OpenSCAD; holes stay Customizer
 variables) or one polyhedron where it would otherwise need a CGAL boolean:
-the flex spline (a cup of stacked prisms) and the wave generator (the
+the flex spline (a cup of stacked prisms, its band's underside a 40-degree
+loft so that it prints without supports) and the wave generator (the
 set-screw hole).
 
 Tooth clearance is one convention: the flex band is nominal and the
