@@ -29,7 +29,7 @@
 //                         fourarc_sweep_cells() fourarc_bearing_bore() fourarc_race_ball() fourarc_layer_z0() ...
 //   conjugate ring ...... fourarc_conjugate_tip_radius() fourarc_flex_cell() fourarc_conjugate_angles()
 //                         fourarc_conjugate_space() fourarc_conjugate_root() fourarc_conjugate_bore()
-//   parts ............... fourarc_wave_generator() fourarc_flex_spline() fourarc_circular_spline()
+//   parts ............... fourarc_hub_size() fourarc_wave_generator() fourarc_flex_spline() fourarc_circular_spline()
 //                         fourarc_motor_mount() fourarc_assembly() fourarc_drive()
 //   output side ......... fourarc_output_stack() fourarc_housing() fourarc_output_flange() fourarc_end_cover()
 
@@ -131,6 +131,8 @@ _FA_MIN_HEAD_BEARING = 0.45;   // least face under a screw head round its hole, 
 _FA_NEMA17_BOLT_SQUARE = 31;   // NEMA 17: 31 mm bolt square
 _FA_CAM_SEGMENTS = 360;        // samples of the cam outline (as the Python parts)
 _FA_SET_SCREW_SEGMENTS = 16;
+_FA_HUB_WALL = 1.5;            // set-screw hub wall in screw diameters (parts/drive.py HUB_WALL)
+_FA_HUB_MARGIN = 1;            // hub above and below the set-screw hole, mm (parts/drive.py HUB_MARGIN)
 _FA_MOTOR_SCREW_HEAD = 3;      // M3 socket head height under the cam, mm (parts/drive.py MOTOR_SCREW_HEAD)
 _FA_CHAMFER_DEG = 40;          // the flex band's underside leans at most this from vertical (parts/drive.py CHAMFER_DEG)
 // largest vertex movement between conjugate sweep poses, mm: 5x the Python side's _FOURARC_CONJUGATE[0]; the
@@ -1496,8 +1498,8 @@ function fourarc_layout(d) =
          wall_out = min(R + 0.5 * wall, R + root_offset - 0.02),
          least = g("band_width") + _fa_band_chamfer(d, wall_out) + g("diaphragm") + 2)
     assert(cup >= least,
-           str("cup_length: ", cup, " mm leaves no wall between band (with its chamfer) and diaphragm (needs > ",
-               least, " mm)"))
+           str("cup_length: ", _fa_fixed(cup, 1), " mm leaves no wall between band (with its chamfer) and diaphragm (needs > ",
+               _fa_fixed(least, 1), " mm)"))
     let (wall_in = R - 0.5 * wall,
          bearing = _fa_bearing(g("bearing")),
          // a printed cam perimeter-matched to the flex bore at cam_fit = 0 (generator/fourarc/geometry/fits.py)
@@ -1647,16 +1649,35 @@ function fourarc_warnings(d) =
 //   shapes as the Python generator's parts (generator/fourarc/parts/drive.py);
 //   tests/test_native_parts.py checks the volumes agree.
 
+// Function: fourarc_hub_size()
+// Synopsis: The set-screw hub's [diameter, height] on the cam's top face, mm ([0, 0] without a set screw).
+// Usage:
+//   hub = fourarc_hub_size(design);
+// Description:
+//   Its wall is _FA_HUB_WALL screw diameters (an M3x4 grub screw tightened on the
+//   D-flat sits under its surface); it stands _FA_HUB_MARGIN above and below the
+//   hole.  As parts/drive.py hub_size().
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   echo(fourarc_hub_size(fourarc_design()));  // [13.7, 4.9]
+function fourarc_hub_size(d) =
+    let (screw = fourarc_get(d, "set_screw"))
+    screw <= 0 ? [0, 0]
+               : [fourarc_get(d, "shaft_diameter") + 2 * _FA_HUB_WALL * screw, screw + 2 * _FA_HUB_MARGIN];
+
 // Module: fourarc_wave_generator()
-// Synopsis: The four-arc cam, bored for the motor shaft, with a radial set-screw hole.
+// Synopsis: The four-arc cam, bored for the motor shaft, with a set-screw hub on its top face.
 // Usage:
 //   fourarc_wave_generator(design);
 // Description:
 //   Printed bearing: the flex spline slides on the cam, which sits wall/2 +
 //   cam_fit inside the neutral line: at cam_fit = 0 its perimeter is the flex
 //   bore's, so the assembled flex spline keeps the design four-arc and delta.
-//   618xx bearing: the bearing's inner ring is deformed onto the cam.  One
-//   linear_extrude of the 2-D section.
+//   618xx bearing: the bearing's inner ring is deformed onto the cam.  The set
+//   screw sits in a hub on the cam's top face, which stays open until the flex
+//   spline goes on, so a 1.5 mm key reaches it straight.  Two linear_extrudes of
+//   the 2-D sections, less the radial set-screw hole.
 // Arguments:
 //   design = from fourarc_design()
 // Example:
@@ -1669,16 +1690,27 @@ module fourarc_wave_generator(d) {
     nominal = fourarc_cam_outline(fourarc_wave_cam(d), fourarc_get(lay, "cam_offset") + fit, _FA_CAM_SEGMENTS);
     bw = fourarc_get(d, "band_width");
     screw = fourarc_get(d, "set_screw");
+    hub = fourarc_hub_size(d);
+    module bore()
+        _fa_shaft_bore(fourarc_get(d, "shaft"), fourarc_get(d, "shaft_diameter"), fourarc_get(d, "shaft_fit"),
+                       fourarc_get(d, "shaft_flat"), fourarc_get(d, "key_width"), fn);
     difference() {
-        linear_extrude(height = bw, convexity = 10)
-            difference() {
-                offset(r = -fit, $fn = fn) polygon(nominal);
-                _fa_shaft_bore(fourarc_get(d, "shaft"), fourarc_get(d, "shaft_diameter"), fourarc_get(d, "shaft_fit"),
-                               fourarc_get(d, "shaft_flat"), fourarc_get(d, "key_width"), fn);
-            }
+        union() {
+            linear_extrude(height = bw, convexity = 10)
+                difference() {
+                    offset(r = -fit, $fn = fn) polygon(nominal);
+                    bore();
+                }
+            if (hub[1] > 0)
+                translate([0, 0, bw]) linear_extrude(height = hub[1], convexity = 4)
+                    difference() {
+                        circle(d = hub[0], $fn = fn);
+                        bore();
+                    }
+        }
         if (screw > 0)
-            translate([0, 0, 0.5 * bw]) rotate([-90, 0, 0])
-                cylinder(d = screw, h = 0.5 * fourarc_get(d, "df") + 5, $fn = _FA_SET_SCREW_SEGMENTS);
+            translate([0, 0, bw + 0.5 * hub[1]]) rotate([-90, 0, 0])
+                cylinder(d = screw, h = 0.5 * hub[0] + 1, $fn = _FA_SET_SCREW_SEGMENTS);
     }
 }
 

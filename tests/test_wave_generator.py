@@ -55,36 +55,52 @@ def _hole_volume(section: ShapelyPolygon, hole: csg.RadialHole, segments: int = 
 
 
 @pytest.mark.parametrize("variant", list(VARIANTS), ids=list(VARIANTS))
-def test_mesh_is_the_section_less_the_set_screw_hole(variant):
+def test_mesh_is_the_sections_less_the_set_screw_hole(variant):
     design, part = _wave_generator(**VARIANTS[variant])
-    body = part.body
-    assert isinstance(body, csg.Mesh) and part.holes == () and len(body.layers) == 1
-    (layer,) = body.layers
-    section = ShapelyPolygon(layer.outline, layer.holes)
+    body, p = part.body, design.params
+    assert isinstance(body, csg.Mesh) and part.holes == ()
+    sections = [ShapelyPolygon(layer.outline, layer.holes) for layer in body.layers]
     mesh = trimesh.Trimesh(body.vertices, body.faces, process=False)
     assert mesh.is_watertight and mesh.is_winding_consistent and mesh.body_count == 1
-    prism = section.area * design.inputs["band_width"]
-    hole = sum(_hole_volume(section, h) for h in body.cuts)
-    if design.inputs["set_screw"] > 0:
-        assert len(body.cuts) == 1 and hole > 100.0  # the hole is there and much larger than the tolerance
+    solid = sum(s.area * (layer.z1 - layer.z0) for s, layer in zip(sections, body.layers))
+    if p.set_screw > 0:
+        assert len(body.layers) == 2 and len(body.cuts) == 1
+        hub, (cut,) = body.layers[1], body.cuts
+        # the hole lies wholly in the hub, above the cam's top face: nothing but air over it
+        assert hub.z0 == p.band_width < cut.z - 0.5 * cut.d and cut.z + 0.5 * cut.d < hub.z1
+        hole = _hole_volume(sections[1], cut)
+        assert hole > 10.0  # the hole is there and much larger than the tolerance
     else:
-        assert body.cuts == ()
-    assert mesh_volume(body.vertices, body.faces) == pytest.approx(prism - hole, abs=1e-3)  # mm^3
-    # away from the hole the mesh is the prism: its slice is the section
-    below = slice_polygons(mesh, 0.5 * (0.5 * design.inputs["band_width"] - 0.5 * design.inputs["set_screw"]))
-    assert len(below) == 1 and below[0].symmetric_difference(section).area < 1e-3  # mm^2; slices round to 1e-6 mm
-    for cut in body.cuts:  # on the hole's axis the 16-gon is its full width: the section less a +y slot
+        assert len(body.layers) == 1 and body.cuts == ()
+        hole = 0.0
+    assert mesh_volume(body.vertices, body.faces) == pytest.approx(solid - hole, abs=1e-3)  # mm^3
+    (mid,) = slice_polygons(mesh, 0.5 * p.band_width)  # the cam is the prism: its slice is the section
+    assert mid.symmetric_difference(sections[0]).area < 1e-3  # mm^2; slices round to 1e-6 mm
+    for cut in body.cuts:  # on the hole's axis the hub is its section less a +y slot open to the outside
         r = 0.5 * cut.d
-        slot = section.difference(shapely.box(-r, 0.0, r, cut.length))
+        slot = sections[1].difference(shapely.box(-r, 0.0, r, cut.length))
         (at_axis,) = slice_polygons(mesh, cut.z)
-        assert at_axis.symmetric_difference(slot).area < 1e-3 < section.area - slot.area
+        assert at_axis.symmetric_difference(slot).area < 1e-3 < sections[1].area - slot.area
+
+
+def test_set_screw_is_short_and_reached_from_above_the_cam():
+    """The key drives the grub screw through under 5 mm of hub wall, not down a 41 mm hole through the cam."""
+    design, part = _wave_generator()
+    p = design.params
+    (cut,) = part.body.cuts
+    hub_d, _ = drive.hub_size(p)
+    seat = 0.5 * p.shaft_diameter + p.shaft_fit - p.shaft_flat  # the D-flat, facing +y
+    assert cut.length > 0.5 * hub_d  # the hole opens through the hub's wall
+    assert 0.5 * hub_d - seat < 5.0
+    grub = drive.grub_length(p, (3, 4, 5, 6, 8))
+    assert grub == 4 and seat + grub <= 0.5 * hub_d - 0.5  # tightened, it sits under the hub's surface
 
 
 def test_cam_and_bore_are_the_design_sizes():
     design, part = _wave_generator()
     p = design.inputs
     lay = drive.layout(design)
-    (layer,) = part.body.layers
+    layer = part.body.layers[0]
     cam = design.cam.offset(lay.cam_offset)
     r_out = np.hypot(*layer.outline.T)
     # sampled every degree (CAM_SEGMENTS), so the extreme radii fall between samples by < 1e-4 mm

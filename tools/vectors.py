@@ -121,7 +121,7 @@ REFUSALS: tuple[tuple[dict[str, Any], str], ...] = (
      "cut into each other"),
     ({"tooth": "involute", "band_width": 30.0, "diaphragm": 1.0, "cup_length": 35.5, "flange_thickness": 2.0},
      "too short for its tapped holes"),
-    ({"tooth": "involute", "band_width": 30.0, "diaphragm": 1.0, "cup_length": 33.0, "flange_thickness": 2.0,
+    ({"tooth": "involute", "band_width": 30.0, "diaphragm": 1.0, "cup_length": 35.5, "flange_thickness": 2.0,
       "output_bearing": "bb6"}, "too short for its tapped holes"),
 )
 

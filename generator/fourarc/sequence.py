@@ -62,7 +62,8 @@ def steps(design: Design, lay: drive.Layout) -> tuple[Step, ...]:
 
     shaft = {"d_flat": "the D-flat facing the set-screw hole", "keyed": "its key in the keyway",
              "round": "on the round shaft"}[str(p.shaft)]
-    fix = "; tighten the grub screw through the radial hole" if p.set_screw > 0 else ""
+    fix = (f"; tighten the M3x{drive.grub_length(p, bom.M3_LENGTHS)} grub screw in the hub on the cam's top face with a 1.5 mm hex key"
+           if p.set_screw > 0 else "")
     bearing = ("output_bearing_outer_ring", "output_bearing_inner_ring") if out.bearing else ()
     flange = (f"Output flange onto the diaphragm: {screw('output flange')} from inside the cup."
               if p.output_bolts > 0 else "Output flange onto the diaphragm.")

@@ -101,7 +101,7 @@ class Params:
     shaft_fit: float
     """radial clearance of the shaft bore [mm]"""
     set_screw: float
-    """radial set-screw hole diameter (M3 tap: 2.9; 0: none) [mm]"""
+    """set-screw hole diameter, radial in the hub on the cam's top face (M3 tap: 2.9; 0: none, no hub) [mm]"""
     housing_wall: float
     """circular-spline housing wall beyond the tooth roots [mm]"""
     housing_bolts: int

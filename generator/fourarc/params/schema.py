@@ -199,7 +199,7 @@ PARAMS: tuple[Param, ...] = (
           unit="mm", min=0.5, max=10.0, step=0.1),
     Param("shaft_fit", "float", 0.1, "radial clearance of the shaft bore", "Parts",
           unit="mm", min=0.0, max=0.5, step=0.01),
-    Param("set_screw", "float", 2.9, "radial set-screw hole diameter (M3 tap: 2.9; 0: none)", "Parts",
+    Param("set_screw", "float", 2.9, "set-screw hole diameter, radial in the hub on the cam's top face (M3 tap: 2.9; 0: none, no hub)", "Parts",
           unit="mm", min=0.0, max=8.0, step=0.1),
     Param("housing_wall", "float", 8.0, "circular-spline housing wall beyond the tooth roots", "Parts",
           unit="mm", min=3.0, max=50.0, step=0.5),

@@ -4,6 +4,7 @@ screw lengths computed from the real stack-up. Pure; the CLI formats it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from ..geometry.design import Design
@@ -137,11 +138,12 @@ def bill_of_materials(design: Design) -> Bom:
         bought.append(Bought(f"ball bearing {b.name} ({b.bore:g}x{b.od:g}x{b.width:g} mm)", 1,
                              "wave-generator bearing, deformed onto the cam"))
     if p.set_screw > 0:
-        bought.append(Bought("M3x6 grub screw (ISO 4026)", 1,
-                             "wave-generator set screw; drive it down its radial hole with a long 1.5 mm key"))
-    shaft_reach = lay.band_z + p.band_width
+        bought.append(Bought(f"M3x{drive.grub_length(p, M3_LENGTHS)} grub screw (ISO 4026)", 1,
+                             "wave-generator set screw, in the hub on the cam's top face (1.5 mm hex key)"))
+    _, hub_h = drive.hub_size(p)
+    shaft_reach = lay.band_z + p.band_width + (hub_h - drive.HUB_MARGIN if hub_h else 0.0)  # the screw grips it
     bought.append(Bought(f"NEMA 17 stepper motor, {p.shaft_diameter:g} mm shaft", 1,
-                         f"shaft at least {shaft_reach:.0f} mm long from the mounting face"))
+                         f"shaft at least {math.ceil(shaft_reach):.0f} mm long from the mounting face"))
     if p.bearing == "printed":
         bought.append(Bought("grease (PTFE or silicone)", 1, "between cam and flex spline"))
     return Bom(tuple(printed), screws(design, lay), tuple(bought), printing.drive_estimate(parts, p.fn, p.material))

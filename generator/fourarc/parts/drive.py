@@ -28,6 +28,7 @@ from ..geometry import cam as cam_mod
 from ..geometry import fits, outlines
 from ..geometry.design import Design
 from ..params.schema import ParamError, Shaft
+from ..params.fields import Params
 from . import csg, limits
 from ..params.bearings import BEARINGS_618
 from . import measure
@@ -41,6 +42,9 @@ PART_NAMES = ("wave_generator", "flex_spline", "circular_spline", "motor_mount",
 CAM_SEGMENTS = 360
 #: The flex band's underside leans at most this from vertical, degrees (slicers print 45 unsupported).
 CHAMFER_DEG = 40.0
+#: The set-screw hub's wall in screw diameters, and its margin above and below the hole (mm).
+HUB_WALL = 1.5
+HUB_MARGIN = 1.0
 MOTOR_SCREW_HEAD = limits.M3_HEAD[1]  # the motor screws' heads stand this high on the plate, mm
 
 
@@ -193,16 +197,22 @@ def _check_plate_holes(design: Design, housing_d: float, bolt_circle: float) -> 
 
 # -- parts -------------------------------------------------------------------
 def wave_generator(design: Design, lay: Layout) -> csg.Part:
-    """The four-arc cam, bored for the motor shaft, with a radial set-screw hole.
+    """The four-arc cam, bored for the motor shaft, with a set-screw hub on its top face.
 
     Printed option: the flex spline slides on the cam, whose surface is the four-arc
     offset by -(wall/2 + cam_fit): at cam_fit = 0 its perimeter is the flex bore's, so
     the assembled neutral line is the design four-arc (:mod:`fourarc.geometry.fits`).
     Bearing option: the 618xx bearing's inner ring is deformed onto the cam.
 
-    One polyhedron: the cross-section (as OpenSCAD draws offset(r = -cam_fit) of the
-    outline minus the shaft bore) extruded, less the set-screw 16-gon, subtracted here
-    in double precision, so OpenSCAD 2021.01 needs no CGAL boolean.
+    The set screw sits in a hub (:func:`hub_size`) on the cam's top face, the face that
+    stays open until the flex spline goes on: a 1.5 mm key reaches it straight, and its
+    long arm turns freely above the cam. (A radial hole through the cam put the screw at
+    the bottom of a 41 mm tapped hole.)
+
+    One polyhedron: the cross-sections (as OpenSCAD draws offset(r = -cam_fit) of the
+    outline minus the shaft bore, and the hub's circle minus the same bore) stacked, less
+    the set-screw 16-gon, subtracted here in double precision, so OpenSCAD 2021.01 needs
+    no CGAL boolean.
     """
     p = design.params
     printed = p.bearing == "printed"
@@ -211,19 +221,46 @@ def wave_generator(design: Design, lay: Layout) -> csg.Part:
     shaft = csg.Shaft(p.shaft, p.shaft_diameter, p.shaft_fit, p.shaft_flat, p.key_width)
     outline = csg.Points("cam_outline", nominal, "four-arc line offset to the cam's nominal surface (mm)")
     section = measure.shape2d(csg.Difference(csg.Offset(fit, csg.Polygon(outline), sign=-1.0), (shaft,)), p.fn)
-    layer = csg.Prism(0.0, p.band_width, np.asarray(section.exterior.coords)[:-1],
-                      tuple(np.asarray(r.coords)[:-1] for r in section.interiors))
-    vertices, faces = stack_mesh([(layer.z0, layer.z1, section)])
+    sections = [(0.0, p.band_width, section)]
+    hub_d, hub_h = hub_size(p)
     cuts: tuple[csg.RadialHole, ...] = ()
-    if p.set_screw > 0:
-        cuts = (csg.RadialHole(p.set_screw, 0.5 * p.band_width, design.cam.R + 5.0),)
-        hole = radial_hole_mesh(p.set_screw, cuts[0].z, cuts[0].length, measure.SET_SCREW_SEGMENTS)
+    if hub_h > 0:
+        hub = measure.shape2d(csg.Difference(csg.Circle(hub_d), (shaft,)), p.fn)
+        sections.append((p.band_width, p.band_width + hub_h, hub))
+        cuts = (csg.RadialHole(p.set_screw, p.band_width + 0.5 * hub_h, 0.5 * hub_d + 1.0),)
+    layers = tuple(csg.Prism(z0, z1, np.asarray(s.exterior.coords)[:-1],
+                             tuple(np.asarray(r.coords)[:-1] for r in s.interiors)) for z0, z1, s in sections)
+    vertices, faces = stack_mesh(sections)
+    for cut in cuts:
+        hole = radial_hole_mesh(cut.d, cut.z, cut.length, measure.SET_SCREW_SEGMENTS)
         vertices, faces = subtract((vertices, faces), hole)
     bearing = f"bearing {p.bearing}" if p.bearing != "printed" else "printed sliding cam"
     return csg.Part("wave_generator", f"wave generator ({bearing})",
-                    csg.Mesh("wave_generator", vertices, faces, (layer,), cuts),
+                    csg.Mesh("wave_generator", vertices, faces, layers, cuts),
                     notes=("One polyhedron: its shaft bore, set-screw hole and cam fit are baked; change them "
                            "with `fourarc build --set ...`.",), color="silver")
+
+
+def hub_size(p: Params) -> tuple[float, float]:
+    """The set-screw hub's diameter and height, mm; (0, 0) when ``set_screw`` is 0.
+
+    Its wall is HUB_WALL screw diameters (an M3x4 grub screw tightened on the D-flat sits
+    under its surface) and it stands HUB_MARGIN above and below the hole.
+    """
+    if p.set_screw <= 0:
+        return 0.0, 0.0
+    return p.shaft_diameter + 2.0 * HUB_WALL * p.set_screw, p.set_screw + 2.0 * HUB_MARGIN
+
+
+def grub_length(p: Params, stocked: tuple[int, ...]) -> int:
+    """The longest stocked grub screw (mm) that, tightened on the shaft, stays 0.5 mm under the hub's
+    surface; 0 without a set screw."""
+    hub_d, _ = hub_size(p)
+    if hub_d == 0:
+        return 0
+    seat = 0.5 * p.shaft_diameter - (p.shaft_flat if p.shaft == Shaft.D_FLAT else 0.0)  # where the tip bears
+    fits = [n for n in stocked if n <= 0.5 * hub_d - seat - 0.5]
+    return max(fits) if fits else min(stocked)
 
 
 def band_chamfer(design: Design, wall_out: float) -> float:
