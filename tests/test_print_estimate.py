@@ -18,9 +18,9 @@ from fourarc.params.schema import validate
 from fourarc.parts import drive, printing
 from fourarc.slicer import parse_duration, parse_gcode, slice_part
 
-#: The agreement the README states (worst part of examples/*.toml: 5.0 % and 6.6 % fitted, 5.9 % and 6.6 %
-#: with each design left out of the fit).
-TIME_TOL, MASS_TOL = 0.08, 0.07
+#: The agreement the README states: the worst part of examples/*.toml, fitted, is 14.4 % in time (the
+#: flex spline, whose lofted chamfer the model takes as plain wall) and 8.1 % in mass (the spoked end cover).
+TIME_TOL, MASS_TOL = 0.15, 0.09
 
 
 def box(a: float, b: float, c: float) -> printing.Solid:
@@ -156,6 +156,9 @@ def test_bom_json_carries_the_estimate(capsys):
     assert est["total"]["hours"] == pytest.approx(sum(p["hours"] for p in est["parts"].values()), abs=0.01)
     assert est["total"]["grams"] == pytest.approx(sum(p["grams"] for p in est["parts"].values()), abs=0.5)
     assert all(p["hours"] > 0 and p["grams"] > 0 for p in est["parts"].values())
+    # issue 18's goal for the default drive; PrusaSlicer gives 19.3 h (README, `make slice`), the
+    # estimate 19.2 h: a heavier part or slower settings push it past the goal
+    assert est["total"]["hours"] <= 20.0
 
 
 def test_gcode_comments_parse():

@@ -73,20 +73,21 @@ class PrintSettings:
 #: cam as solid: their teeth and bores lie inside 4 perimeters (1.7 mm); the housing, end cover, motor
 #: mount and output flange are not in its stiffness chain and get the lean settings.
 SETTINGS: Mapping[str, PrintSettings] = MappingProxyType({
-    "wave_generator": PrintSettings(0.2, 0.2, 4, 5, 4, 0.40, "gyroid", 0.45,
-                                    "the cam carries the bearing's preload: 4 walls, 40 % infill"),
+    "wave_generator": PrintSettings(0.2, 0.2, 4, 5, 4, 0.25, "gyroid", 0.45,
+                                    "the cam's rim and bore lie in 4 solid walls; 25 % gyroid carries the "
+                                    "band's pressure to the hub"),
     "flex_spline": PrintSettings(0.15, 0.2, 2, 5, 4, 1.00, "rectilinear", 0.51,
                                  "PETG or nylon (PLA fatigues); 0.51 mm lines make the 1 mm wall 2 walls; solid diaphragm"),
     "circular_spline": PrintSettings(0.2, 0.2, 4, 5, 4, 0.40, "gyroid", 0.45,
                                      "its teeth are upright prisms, which layer height does not shape; "
                                      "they lie inside the 4 walls"),
-    "motor_mount": PrintSettings(0.25, 0.2, 3, 4, 3, 0.15, "gyroid", 0.45,
+    "motor_mount": PrintSettings(0.3, 0.2, 3, 4, 3, 0.15, "gyroid", 0.45,
                                  "a bolted plate, not in the stiffness chain"),
-    "housing": PrintSettings(0.25, 0.2, 3, 4, 3, 0.15, "gyroid", 0.45,
+    "housing": PrintSettings(0.3, 0.2, 3, 4, 3, 0.15, "gyroid", 0.45,
                              "a 1.35 mm skin (3 walls) on bosses: lean infill; prints top plate down"),
-    "output_flange": PrintSettings(0.2, 0.2, 4, 5, 4, 0.25, "gyroid", 0.45,
+    "output_flange": PrintSettings(0.25, 0.2, 4, 4, 4, 0.25, "gyroid", 0.45,
                                    "takes the output torque at its bolts: 4 walls"),
-    "end_cover": PrintSettings(0.25, 0.2, 3, 4, 3, 0.15, "gyroid", 0.45,
+    "end_cover": PrintSettings(0.3, 0.2, 3, 4, 3, 0.15, "gyroid", 0.45,
                                "holds the output bearing under its clamp face: prints that face down"),
 })
 
@@ -193,10 +194,11 @@ class Rates:
     sparse_factor: float
 
 
-#: Fitted 2026-12-16 on the 21 parts of examples/*.toml (`tools/slice.py --fit examples/*.toml`); the
-#: layer term fitted to zero (PrusaSlicer's layer changes are short beside its accelerations).
-RATES = Rates(wall_speed=34.8, solid_speed=43.9, sparse_speed=29.3, layer_seconds=0.0, turn_seconds=0.0158,
-              sparse_factor=0.998)
+#: Fitted 2026-12-16 on the 28 parts of examples/*.toml as they print now (lighter output side, chamfered
+#: flex band, set-screw hub; `tools/slice.py --fit examples/*.toml`); the layer term fitted to zero
+#: (PrusaSlicer's layer changes are short beside its accelerations).
+RATES = Rates(wall_speed=29.9, solid_speed=43.9, sparse_speed=31.8, layer_seconds=0.0, turn_seconds=0.0016,
+              sparse_factor=0.944)
 
 
 @dataclass(frozen=True)
