@@ -79,7 +79,7 @@ _FOURARC_SCHEMA = [
     ["shaft_flat", "float", 0.5, 0.1, 3, [], undef],
     ["key_width", "float", 2, 0.5, 10, [], undef],
     ["shaft_fit", "float", 0.1, 0, 0.5, [], undef],
-    ["set_screw", "float", 2.9, 0, 8, [], undef],
+    ["set_screw", "float", 2.9, 0, 3.4, [], undef],
     ["housing_wall", "float", 8, 3, 50, [], undef],
     ["housing_bolts", "int", 6, 3, 24, [], undef],
     ["housing_bolt_hole", "float", 3.4, 1, 12, [], undef],
@@ -133,6 +133,7 @@ _FA_CAM_SEGMENTS = 360;        // samples of the cam outline (as the Python part
 _FA_SET_SCREW_SEGMENTS = 16;
 _FA_HUB_WALL = 1.5;            // set-screw hub wall in screw diameters (parts/drive.py HUB_WALL)
 _FA_HUB_MARGIN = 1;            // hub above and below the set-screw hole, mm (parts/drive.py HUB_MARGIN)
+_FA_M3_HOLE = [2.5, 3.4];      // set-screw holes an M3 grub screw takes, mm (parts/drive.py M3_HOLE)
 _FA_MOTOR_SCREW_HEAD = 3;      // M3 socket head height under the cam, mm (parts/drive.py MOTOR_SCREW_HEAD)
 _FA_CHAMFER_DEG = 40;          // the flex band's underside leans at most this from vertical (parts/drive.py CHAMFER_DEG)
 // largest vertex movement between conjugate sweep poses, mm: 5x the Python side's _FOURARC_CONJUGATE[0]; the
@@ -1500,6 +1501,10 @@ function fourarc_layout(d) =
     assert(cup >= least,
            str("cup_length: ", _fa_fixed(cup, 1), " mm leaves no wall between band (with its chamfer) and diaphragm (needs > ",
                _fa_fixed(least, 1), " mm)"))
+    assert(cup - g("band_width") - g("diaphragm") >= fourarc_hub_size(d)[1] + 1,
+           str("cup_length: ", _fa_fixed(cup, 1), " mm leaves the ", _fa_fixed(fourarc_hub_size(d)[1], 1),
+               " mm set-screw hub on the cam no room under the diaphragm (needs >= ",
+               _fa_fixed(g("band_width") + g("diaphragm") + fourarc_hub_size(d)[1] + 1, 1), " mm)"))
     let (wall_in = R - 0.5 * wall,
          bearing = _fa_bearing(g("bearing")),
          // a printed cam perimeter-matched to the flex bore at cam_fit = 0 (generator/fourarc/geometry/fits.py)
@@ -1529,8 +1534,12 @@ function fourarc_layout(d) =
     assert(g("shaft") != "d_flat" || g("shaft_flat") < 0.5 * g("shaft_diameter"),
            "shaft_flat: the D-flat is deeper than the shaft's radius")
     assert(g("shaft") != "keyed" || g("key_width") < g("shaft_diameter"), "key_width: the key is wider than the shaft")
-    assert(g("set_screw") <= g("band_width") - 2,
-           str("set_screw: a ", g("set_screw"), " mm hole does not fit in the ", g("band_width"), " mm cam"))
+    assert(g("set_screw") == 0 || (g("set_screw") >= _FA_M3_HOLE[0] && g("set_screw") <= _FA_M3_HOLE[1]),
+           str("set_screw: the hub takes an M3 grub screw: a ", _FA_M3_HOLE[0], "-", _FA_M3_HOLE[1],
+               " mm hole, or 0 for none (got ", g("set_screw"), " mm)"))
+    assert(0.5 * fourarc_hub_size(d)[0] <= inner - 1,
+           str("set_screw: the ", _fa_fixed(fourarc_hub_size(d)[0], 1), " mm set-screw hub is wider than the cam ",
+               "allows (short radius ", _fa_fixed(inner, 1), " mm); use set_screw = 0 or a smaller shaft_diameter"))
     assert(g("head_clearance") >= _FA_MOTOR_SCREW_HEAD + 0.5,
            str("head_clearance: ", g("head_clearance"), " mm leaves no room under the cam for the motor screws' ",
                _FA_MOTOR_SCREW_HEAD, " mm heads (needs ", _FA_MOTOR_SCREW_HEAD + 0.5, " mm)"))

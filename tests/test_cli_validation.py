@@ -61,7 +61,7 @@ def test_parts_larger_than_the_bed_warn(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     bed = [ln for ln in err if ln.startswith("warning: bed_size: ")]
     assert len(bed) == 1 and bed[0].startswith("warning: bed_size: 7 of 7 parts are larger than the 256 mm bed: "
-                                               "wave generator 1004 x 994 x 10 mm"), err
+                                               "wave generator 1004 x 994 x 15 mm"), err
     assert main(["bom", *big, "--bed_size", "1100"]) == 0
     assert "bed_size" not in capsys.readouterr().err
     assert main(["build", "--out", str(tmp_path / "d")]) == 0

@@ -37,13 +37,13 @@ STEP_MM = 0.05
 NOTCH = {"width": 0.8, "depth": 0.6, "length": 3.0, "pitch": 2.0, "inset": 2.0}  # mm
 
 
-def notched(mesh: trimesh.Trimesh, count: int, short_radius: float) -> trimesh.Trimesh:
-    """The mesh with ``count`` notches cut in its top face, inside the +y short-axis edge (manifold3d)."""
+def notched(mesh: trimesh.Trimesh, count: int, short_radius: float, top: float) -> trimesh.Trimesh:
+    """The mesh with ``count`` notches cut down from height ``top`` (mm: the cam's top face, below the
+    set-screw hub's), inside the +y short-axis edge (manifold3d)."""
     if count == 0:
         return mesh
     solid = manifold3d.Manifold(manifold3d.Mesh(vert_properties=np.asarray(mesh.vertices, dtype=np.float32),
                                                 tri_verts=np.asarray(mesh.faces, dtype=np.uint32)))
-    top = float(mesh.bounds[1, 2])
     y1 = short_radius - NOTCH["inset"]
     for i in range(count):
         x = (i - 0.5 * (count - 1)) * NOTCH["pitch"]
@@ -88,7 +88,8 @@ def main(argv: list[str] | None = None) -> int:
             scad = Path(tmp) / "wave_generator.scad"
             scad.write_text(generate_files(design, name)["wave_generator.scad"], encoding="utf-8")
             mesh = trimesh.load(export(scad, Path(tmp) / "wave_generator.stl").path, force="mesh")
-        part = notched(mesh, k, design.wave_cam.short_radius - 0.5 * design.params.wall)
+        part = notched(mesh, k, design.wave_cam.short_radius - 0.5 * design.params.wall,
+                      design.params.band_width)
         file = out / f"wave_generator_preload_{preload:.2f}.stl"
         part.export(file)
         row = {"name": file.stem, "file": file.name, "preload_mm": preload, "notches": k,

@@ -101,7 +101,7 @@ class Params:
     shaft_fit: float
     """radial clearance of the shaft bore [mm]"""
     set_screw: float
-    """set-screw hole diameter, radial in the hub on the cam's top face (M3 tap: 2.9; 0: none, no hub) [mm]"""
+    """set-screw hole for the M3 grub screw, radial in the hub on the cam's top face (2.5 tapped, 2.9 self-forming; 0: none, no hub) [mm]"""
     housing_wall: float
     """circular-spline housing wall beyond the tooth roots [mm]"""
     housing_bolts: int

@@ -45,6 +45,8 @@ CHAMFER_DEG = 40.0
 #: The set-screw hub's wall in screw diameters, and its margin above and below the hole (mm).
 HUB_WALL = 1.5
 HUB_MARGIN = 1.0
+#: The set-screw holes an M3 grub screw takes, mm (2.5: tapped; 2.9: self-forming in PETG).
+M3_HOLE = (2.5, 3.4)
 MOTOR_SCREW_HEAD = limits.M3_HEAD[1]  # the motor screws' heads stand this high on the plate, mm
 
 
@@ -77,6 +79,10 @@ def layout(design: Design) -> Layout:
     if cup < least:
         raise ParamError("cup_length", f"{cup:.1f} mm leaves no wall between band (with its chamfer) and "
                          f"diaphragm (needs > {least:.1f} mm)")
+    _, hub_h = hub_size(p)
+    if cup - p.band_width - p.diaphragm < hub_h + 1.0:
+        raise ParamError("cup_length", f"{cup:.1f} mm leaves the {hub_h:.1f} mm set-screw hub on the cam no room "
+                         f"under the diaphragm (needs >= {p.band_width + p.diaphragm + hub_h + 1.0:.1f} mm)")
     cam_offset, bearing_width = _cam_offset(design)
     centre = p.centre_hole
     if centre > 2.0 * wall_in - 2.0:
@@ -162,8 +168,13 @@ def _check_shaft(design: Design, cam_offset: float) -> None:
         raise ParamError("shaft_flat", "the D-flat is deeper than the shaft's radius")
     if p.shaft == Shaft.KEYED and p.key_width >= p.shaft_diameter:
         raise ParamError("key_width", "the key is wider than the shaft")
-    if p.set_screw > p.band_width - 2.0:
-        raise ParamError("set_screw", f"a {p.set_screw} mm hole does not fit in the {p.band_width} mm cam")
+    if p.set_screw > 0 and not M3_HOLE[0] <= p.set_screw <= M3_HOLE[1]:
+        raise ParamError("set_screw", f"the hub takes an M3 grub screw: a {M3_HOLE[0]:g}-{M3_HOLE[1]:g} mm hole, "
+                         f"or 0 for none (got {p.set_screw:g} mm)")
+    hub_d, _ = hub_size(p)
+    if 0.5 * hub_d > inner - 1.0:
+        raise ParamError("set_screw", f"the {hub_d:.1f} mm set-screw hub is wider than the cam allows (short "
+                         f"radius {inner:.1f} mm); use set_screw = 0 or a smaller shaft_diameter")
 
 
 def _check_plate_holes(design: Design, housing_d: float, bolt_circle: float) -> None:
