@@ -239,7 +239,8 @@ PART_KEYS = {"openscad_volume": float, "build123d_volume": float, "volume_rel_di
 def _step_vertices(path) -> np.ndarray:
     """The points of a STEP file's VERTEX_POINTs (B-rep vertices, not placement origins)."""
     text = path.read_text()
-    points = {k: v for k, v in re.findall(r"#(\d+)\s*=\s*CARTESIAN_POINT\('[^']*',\(([^)]*)\)\)", text)}
+    # the writer wraps long entities: a point's closing parentheses may sit on the next line
+    points = {k: v for k, v in re.findall(r"#(\d+)\s*=\s*CARTESIAN_POINT\('[^']*',\s*\(([^)]*)\)\s*\)", text)}
     refs = re.findall(r"VERTEX_POINT\('[^']*',#(\d+)\)", text)
     return np.array([[float(v) for v in points[r].split(",")] for r in refs])
 

@@ -83,7 +83,9 @@ def read_printer(path: str | Path) -> dict[str, Any]:
     try:
         data = read_config(path)
     except ParamError as err:
-        raise ParamError("printer" if err.param == "config" else err.param, err.reason) from None
+        if err.param != "config":
+            raise
+        raise ParamError("printer", err.reason.replace("a design file (.toml)", "a printer profile (.toml)")) from None
     for key in data:
         if key not in PRINTER_PARAMS:
             raise ParamError(key, f"not a print-calibration parameter, so not allowed in the printer profile "
