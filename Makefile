@@ -51,7 +51,7 @@ print: $(RUN) openscad
 # the wave generator alone at 0.05 mm preload steps, notch-labelled, with predicted backlash and strain
 # (build/stl/<design>/wave_generators/; DESIGN=examples/x.toml for another design)
 wave-generators: $(RUN) openscad
-	$(PY) tools/wave_generators.py $(if $(DESIGN),--config "$(DESIGN)")
+	$(PY) tools/wave_generators.py $(if $(DESIGN),--config "$(DESIGN)") $(if $(PRINTER),--printer "$(PRINTER)")
 
 examples: $(RUN) openscad
 	@for f in examples/*.toml; do $(FOURARC) print --config $$f --format $(FORMAT) || exit 1; done

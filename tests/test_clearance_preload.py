@@ -177,6 +177,15 @@ def test_command_line_overrides_the_profile_and_the_profile_the_design(profile, 
         ("command line", "printer", "design file", "default")
 
 
+def test_split_clearances_name_the_source_of_the_clearance_they_take(tmp_path):
+    design_file = tmp_path / "joint.toml"
+    design_file.write_text("clearance = 0.1\n")
+    args = build_parser().parse_args(["design", "--config", str(design_file), "--set", "tip_clearance=0.2"])
+    sources = value_sources(args)
+    assert (sources["clearance"], sources["flank_clearance"], sources["tip_clearance"]) == \
+        ("design file", "design file (via clearance)", "command line")
+
+
 def test_design_json_shows_each_source(profile):
     out = subprocess.run([sys.executable, "-m", "fourarc.cli", "design", "--json", "--printer", str(profile)],
                          check=True, capture_output=True, text=True).stdout

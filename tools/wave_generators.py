@@ -30,7 +30,7 @@ import trimesh
 
 from fourarc.build import generate_files
 from fourarc.geometry.design import Design
-from fourarc.params.config import design_name, resolve
+from fourarc.params.config import design_name, read_printer, resolve
 from fourarc.render import export
 
 STEP_MM = 0.05
@@ -75,15 +75,17 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", metavar="FILE.toml")
     ap.add_argument("--out", metavar="DIR")
+    ap.add_argument("--printer", metavar="FILE.toml", help="printer profile, as for every fourarc design command")
     ap.add_argument("--count", type=int, default=4, help="preload steps from 0 (default 4: 0-0.15 mm)")
     args = ap.parse_args(argv)
-    name = design_name(args.config)
+    profile = read_printer(args.printer) if args.printer else None
+    name = design_name(args.config, profile)  # a profile renames the design, as in the CLI
     out = Path(args.out or f"build/stl/{name}/wave_generators")
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     for k in range(args.count):
         preload = round(k * STEP_MM, 6)
-        design = Design(resolve(args.config, {"preload": preload}))
+        design = Design(resolve(args.config, {"preload": preload}, args.printer))
         with tempfile.TemporaryDirectory() as tmp:
             scad = Path(tmp) / "wave_generator.scad"
             scad.write_text(generate_files(design, name)["wave_generator.scad"], encoding="utf-8")

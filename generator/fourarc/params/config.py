@@ -105,6 +105,9 @@ def layered(config: str | Path | None = None, overrides: Mapping[str, Any] | Non
     for source, layer in layers:
         values.update(layer)
         sources.update(dict.fromkeys(layer, source))
+    for split in ("flank_clearance", "tip_clearance"):  # unset, they take clearance's value (split_clearances)
+        if values.get(split) is None and sources["clearance"] != SOURCES[0]:
+            sources[split] = f"{sources['clearance']} (via clearance)"
     return values, sources
 
 
