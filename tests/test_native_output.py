@@ -70,13 +70,18 @@ def test_every_example_has_its_output_parts(meshes):
 
 @pytest.mark.parametrize("part", ["all", "assembly"])
 def test_all_and_assembly_never_drop_a_part(tmp_path, part):
-    """2021.01 refuses F6 on them (naming `part`); 2025 renders every part (one body per part)."""
+    """2021.01 refuses F6 on them (naming `part`); 2025 renders every part (one body per part).
+
+    The assembly is pulled apart (explode = 80 mm): in place, touching parts fuse into one body (the
+    cam in the perimeter-matched flex bore, the splines on the plate), and a count of bodies then
+    counted zero-volume slivers instead of parts."""
     out = tmp_path / f"{part}.stl"
-    proc = run(["-q", "--export-format", "binstl", "-D", 'tooth="involute"', "-D", f'part="{part}"',
+    apart = ["-D", "explode=80"] if part == "assembly" else []
+    proc = run(["-q", "--export-format", "binstl", "-D", 'tooth="involute"', "-D", f'part="{part}"', *apart,
                 "-o", str(out.resolve()), str(ENTRY)], timeout=900)
     if _version_year() < 2022:
         assert proc.returncode == 1 and f'part: "{part}" cannot be rendered (F6)' in proc.stderr, proc.stderr[-600:]
         return
     assert proc.returncode == 0 and "ERROR" not in proc.stderr, proc.stderr[-600:]
-    bodies = trimesh.load(out).split(only_watertight=False)
-    assert len(bodies) >= 7, f"{part}: {len(bodies)} bodies"
+    bodies = [b for b in trimesh.load(out).split(only_watertight=False) if abs(b.volume) > 1.0]  # mm^3
+    assert len(bodies) == 7, f"{part}: {len(bodies)} bodies"
