@@ -6,10 +6,18 @@ from __future__ import annotations
 
 import glob
 import os
+import shutil
 import tempfile
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
+
+
+def executable(variable: str, name: str) -> str | None:
+    """The tool a user chose in environment variable ``variable``, else ``name`` on PATH; ``None``
+    when neither names an existing file (the caller says how to install it)."""
+    exe = os.environ.get(variable) or shutil.which(name)
+    return exe if exe and Path(exe).exists() else None
 
 
 def umask() -> int:

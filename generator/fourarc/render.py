@@ -6,7 +6,6 @@ interrupted render never leaves a half-written file.
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 import time
@@ -14,7 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from .files import staged
+from .files import executable, staged
 
 INSTALL_HINT = "install it with: apt-get install openscad (Debian; or run `make print`, which does)"
 FORMATS = {"stl": "binstl", "3mf": "3mf"}
@@ -33,8 +32,8 @@ class RenderResult:
 
 def openscad_command() -> str:
     """The OpenSCAD executable: $FOURARC_OPENSCAD, else `openscad` on PATH."""
-    exe = os.environ.get("FOURARC_OPENSCAD") or shutil.which("openscad")
-    if not exe or not Path(exe).exists():
+    exe = executable("FOURARC_OPENSCAD", "openscad")
+    if exe is None:
         raise RenderError(f"OpenSCAD not found; {INSTALL_HINT}")
     return exe
 

@@ -6,13 +6,13 @@ to the slicer. Needs ``prusa-slicer`` (Debian package, 2.5) on PATH or in $FOURA
 
 from __future__ import annotations
 
-import os
 import re
-import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+
+from .files import executable
 
 INSTALL_HINT = "install it with: apt-get install prusa-slicer (Debian; `make slice` does)"
 
@@ -30,8 +30,8 @@ class Sliced:
 
 
 def slicer_command() -> str:
-    exe = os.environ.get("FOURARC_PRUSA_SLICER") or shutil.which("prusa-slicer")
-    if not exe or not Path(exe).exists():
+    exe = executable("FOURARC_PRUSA_SLICER", "prusa-slicer")
+    if exe is None:
         raise SlicerError(f"PrusaSlicer not found; {INSTALL_HINT}")
     return exe
 
