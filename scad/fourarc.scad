@@ -2478,9 +2478,11 @@ function _fa_race_housing(d, lay, out) =
 function _fa_race_hub_r(race) = 0.5 * fourarc_race_pitch_d(race) - 0.25 * fourarc_race_ball(race);
 function _fa_race_outer_r(race) = 0.5 * fourarc_race_pitch_d(race) + 0.25 * fourarc_race_ball(race);
 
-// race surface radius at height z: the land radius, dented by the groove (outer or hub side)
+// race surface radius at height z: the land radius, dented by the groove (outer or hub side);
+// the groove's circle within 45 deg of the balls' plane, its 45 deg tangent beyond (printable unsupported)
 function _fa_race_radius(race, z, outer) =
-    let (g = fourarc_race_groove_r(race), dz = min(max(abs(z - fourarc_race_z_centre(race)), 0), g), depth = sqrt(g * g - dz * dz), c = 0.5 * fourarc_race_pitch_d(race))
+    let (g = fourarc_race_groove_r(race), dz = abs(z - fourarc_race_z_centre(race)),
+         depth = dz <= g / sqrt(2) ? sqrt(max(g * g - dz * dz, 0)) : g * sqrt(2) - dz, c = 0.5 * fourarc_race_pitch_d(race))
     outer ? max(c + depth, _fa_race_outer_r(race)) : min(c - depth, _fa_race_hub_r(race));
 
 // `count` circles of diameter hole_d (`segments` points) on a circle of diameter circle_d, the first at start deg

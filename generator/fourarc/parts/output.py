@@ -87,9 +87,16 @@ class Race:
         return 0.5 * self.pitch_d + 0.25 * self.ball
 
     def groove_radius(self, z: NDArray, outer: bool) -> NDArray:
-        """Race surface radius at heights z: the land radius, dented by the groove."""
-        dz = np.clip(np.abs(z - self.z_centre), 0.0, self.groove_r)
-        depth = np.sqrt(self.groove_r ** 2 - dz ** 2)
+        """Race surface radius at heights z: the land radius, dented by the groove.
+
+        The groove is a circle of radius groove_r up to 45 deg either side of the balls'
+        plane, then its 45 deg tangent out to the land: the circle's last stretch leans
+        past 45 deg, and a slicer supports it (PrusaSlicer did, 0.7 mm wide round the hub).
+        The balls bear within 45 deg, on the circle.
+        """
+        g = self.groove_r
+        dz = np.abs(z - self.z_centre)
+        depth = np.where(dz <= g / math.sqrt(2.0), np.sqrt(np.maximum(g * g - dz * dz, 0.0)), g * math.sqrt(2.0) - dz)
         c = 0.5 * self.pitch_d
         return np.maximum(c + depth, self.outer_r) if outer else np.minimum(c - depth, self.hub_r)
 
