@@ -11,6 +11,10 @@ EXAMPLES = sorted((ROOT / "examples").glob("*.toml"))
 #: The examples a heavy per-example test runs by default: the default design alone, every example
 #: with FOURARC_SLOW=1 (the other examples still run through the lighter per-example tests).
 HEAVY_EXAMPLES = EXAMPLES if os.environ.get("FOURARC_SLOW") else [p for p in EXAMPLES if p.stem == "robot_joint_40"]
+#: The examples a native-agreement test renders by default: the default design and the paper's
+#: Table 1 design (a second size and tooth count); every example with FOURARC_SLOW=1.
+NATIVE_EXAMPLES = EXAMPLES if os.environ.get("FOURARC_SLOW") else [
+    p for p in EXAMPLES if p.stem in ("robot_joint_40", "paper_table1")]
 
 settings.register_profile("ci", max_examples=200, derandomize=True, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])

@@ -99,14 +99,15 @@ def _without_tooth_zero(outline: np.ndarray, zf: int) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=None)
-def _default_flex():
-    design = Design(validate({}))
+def _small_flex():
+    # 40 teeth, not the default 80: half the edges for build123d, the same construction
+    design = Design(validate({"zc": 42, "zf": 40, "df": 48}))
     part = next(p for p in drive.build_parts(design)[1] if p.name == "flex_spline")
     return design, part, cad.part_solid(part, design.inputs["fn"])
 
 
 def test_flex_spline_with_a_missing_tooth_is_caught(tmp_path):
-    design, part, solid = _default_flex()
+    design, part, solid = _small_flex()
     body = part.body
     top, chamfer = body.layers[-1], body.layers[-2]
     broken_outline = _without_tooth_zero(top.outline, design.inputs["zf"])
@@ -133,7 +134,7 @@ def test_flex_spline_with_a_missing_tooth_is_caught(tmp_path):
 
 
 def test_the_correct_flex_mesh_passes_with_the_same_solid(tmp_path):
-    design, part, solid = _default_flex()
+    design, part, solid = _small_flex()
     scad = tmp_path / "flex_spline.scad"
     scad.write_text(openscad.part_file(part, "ok", "ok", summary_lines(design), design.inputs["fn"]))
     mesh = crosscheck.load_stl(export(scad, tmp_path / "flex_spline.stl").path)

@@ -1,9 +1,10 @@
 """The output side in the native library (housing, output flange, end cover) agrees with the
 Python parts (generator/fourarc/parts/output.py): volume within 1e-4, bounding box within 0.05 mm.
 
-Each example preset is rendered (-p/-P) with a 618xx output bearing; the printed race (bb6,
-0.1 mm terraces) is rendered from -D values on one example. Its stacked terraces are a CGAL
-union in OpenSCAD 2021.01 (over a minute per part), so on 2021.01 that case runs only with
+Each of conftest.NATIVE_EXAMPLES (every example with FOURARC_SLOW=1) is rendered from its preset
+(-p/-P) with a 618xx output bearing; the printed race (bb6, 0.1 mm terraces) is rendered from -D
+values on one example. Its stacked terraces are a CGAL union in OpenSCAD 2021.01 (over a minute
+per part), so on 2021.01 that case runs only with
 FOURARC_SLOW=1; with FOURARC_OPENSCAD=web/tools/openscad-wasm.mjs (Manifold) it always runs.
 (The refusals: tests/test_native_refusals.py.) Also: ``part = "all"``/``"assembly"`` refuse F6 on
 2021.01 (whose union drops the flex spline) instead of writing a part short.
@@ -16,7 +17,7 @@ from pathlib import Path
 
 import pytest
 import trimesh
-from conftest import EXAMPLES
+from conftest import EXAMPLES, NATIVE_EXAMPLES
 from native_driver import ENTRY, PRESETS, lit, python_and_native, run
 
 
@@ -33,9 +34,8 @@ def _version_year() -> int:
 
 
 def cases() -> list[tuple[str, Path, dict, bool]]:
-    """Every example from its preset (on the wasm build only the race example, unless FOURARC_SLOW=1)."""
-    out = [(c.stem, c, {}, True) for c in EXAMPLES
-           if not WASM or os.environ.get("FOURARC_SLOW") or c.stem == RACE_EXAMPLE]
+    """conftest.NATIVE_EXAMPLES from their presets, and the race example on the wasm build."""
+    out = [(c.stem, c, {}, True) for c in NATIVE_EXAMPLES]
     if WASM or os.environ.get("FOURARC_SLOW"):
         race = next(c for c in EXAMPLES if c.stem == RACE_EXAMPLE)
         out.append((f"{RACE_EXAMPLE}+bb6", race, {"output_bearing": "bb6"}, False))

@@ -3,7 +3,8 @@ file (fourarc build) has the same volume, within 1e-4 relative (the worst measur
 conjugate ring's sweep step), and the same bounding box. 1e-4 is far below what a missing feature
 costs: the cup's six bolt holes are 0.40 % of its volume, its centre hole 0.57 %.
 
-Every example is rendered from its preset (-p/-P), all four parts: the native library cuts
+Each of conftest.NATIVE_EXAMPLES (every example with FOURARC_SLOW=1; the other examples evaluate
+in tests/test_native_examples.py) is rendered from its preset (-p/-P), all four parts: the native library cuts
 the conjugate circular spline itself (fourarc_conjugate_bore, the flex tooth's envelope).
 A conjugate example is also rendered with ``tooth = flex_tooth`` (an involute or cycloid
 pair, passed as -D values, since a preset would override -D), so both closed-form rings
@@ -17,7 +18,7 @@ from pathlib import Path
 
 import pytest
 import trimesh
-from conftest import EXAMPLES
+from conftest import NATIVE_EXAMPLES
 from native_driver import ENTRY, LIBRARY, PRESETS, lit, python_and_native, run
 
 from fourarc.geometry.design import Design
@@ -31,7 +32,7 @@ TOLERANCE = 1e-4
 def cases() -> list[tuple[str, Path, dict, bool]]:
     """(name, example, overrides, from its preset) for every design both sides draw."""
     out = []
-    for config in EXAMPLES:
+    for config in NATIVE_EXAMPLES:
         tooth = resolve(config)["tooth"]
         out.append((config.stem, config, {}, True))
         if tooth not in NATIVE_FORMS:
@@ -46,10 +47,10 @@ def volumes(tmp_path_factory) -> dict[tuple[str, str], tuple[trimesh.Trimesh, tr
 
 
 def test_every_example_and_every_part_is_compared(volumes):
-    assert {name.split("+")[0] for name, _ in volumes} == {c.stem for c in EXAMPLES}
+    assert {name.split("+")[0] for name, _ in volumes} == {c.stem for c in NATIVE_EXAMPLES}
     for part in PARTS:
         assert sum(p == part for _, p in volumes) >= 2, part
-    conjugate = [c.stem for c in EXAMPLES if resolve(c)["tooth"] == "conjugate"]
+    conjugate = [c.stem for c in NATIVE_EXAMPLES if resolve(c)["tooth"] == "conjugate"]
     for name in conjugate:  # the native conjugate ring and its housing, from the preset itself
         assert (name, "circular_spline") in volumes and (name, "motor_mount") in volumes, name
 

@@ -2,7 +2,7 @@
 2021.01 with --hardwarnings, and require watertight single bodies whose volume and bounding
 box match the design's prediction.
 
-A fixed seed in CI (FOURARC_SWEEP designs, default 15); `make test-slow` sets FOURARC_SWEEP=300.
+A fixed seed in CI (FOURARC_SWEEP designs, default 10); `make test-slow` sets FOURARC_SWEEP=300.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from fourarc.parts import csg, drive, measure
 from fourarc.params.bearings import BEARINGS_618
 from stl import render_stl
 
-SWEEP = int(os.environ.get("FOURARC_SWEEP", "15"))
+SWEEP = int(os.environ.get("FOURARC_SWEEP", "10"))
 TOOTH_FORMS = ("involute", "cycloid", "conjugate")
 
 
