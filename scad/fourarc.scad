@@ -1632,7 +1632,8 @@ function fourarc_root_hint(d) =
 // Description:
 //   Text lines, each starting with the parameter to change: lambda outside the paper's
 //   0.98-1.02, a negative kinematically consistent h (eq 24), a tooth root inside the wall
-//   (which fourarc_layout() refuses) and a bending strain over the material's limit.
+//   (which fourarc_layout() refuses), a bending strain over the material's limit and a
+//   preload that reaches the tip clearance.
 //   fourarc_drive() echoes them.  The Python side also warns about the assembled line, the
 //   cam's hoop strain and undercut teeth, which this library does not compute.
 // Arguments:
@@ -1642,7 +1643,8 @@ function fourarc_root_hint(d) =
 function fourarc_warnings(d) =
     let (lam = fourarc_get(d, "lambda"),
          hc = fourarc_h_consistent(fourarc_get(d, "df"), fourarc_get(d, "zc"), fourarc_get(d, "zf"), lam),
-         hint = fourarc_root_hint(d), strain = fourarc_bending_strain(d), worst = max(strain[0], strain[1]))
+         hint = fourarc_root_hint(d), strain = fourarc_bending_strain(d), worst = max(strain[0], strain[1]),
+         preload = fourarc_get(d, "preload"), tip = fourarc_flank_clearance(d)[1])
     concat(
         lam < 0.98 || lam > 1.02 ? [str("lambda: ", lam, " is outside the paper's range 0.98-1.02")] : [],
         hc < -1e-9 ? [str("h: the kinematically consistent offset h_consistent = ", _fa_fixed(hc, 4),
@@ -1650,7 +1652,11 @@ function fourarc_warnings(d) =
         hint[0] < 0 ? [str(_fa_root_message(hint), " (an error when building parts)")] : [],
         worst > strain[2] ? [str("wall: bending strain ", _fa_fixed(100 * worst, 2), " % of the ",
                                  _fa_fixed(fourarc_rim_thickness(d), 2), " mm rim under the teeth exceeds the ",
-                                 fourarc_get(d, "material"), " limit ", _fa_fixed(100 * strain[2], 2), " %")] : []);
+                                 fourarc_get(d, "material"), " limit ", _fa_fixed(100 * strain[2], 2), " %")] : [],
+        // the root gap at the long axis is tip_clearance
+        preload > 0 && preload >= tip ? [str("preload: ", preload, " mm pushes the flex tips to the circular spline's ",
+                                             "roots at the long axis (tip_clearance ", tip,
+                                             " mm): raise tip_clearance or lower the preload")] : []);
 
 
 // Section: Parts (print-oriented, flat face on z = 0)

@@ -222,7 +222,7 @@ def test_warnings_are_python_s(vectors, tmp_path):
     """fourarc_warnings() gives the Python report's warnings (those the library computes), word for word."""
     cases = vectors["warnings"]
     kinds = {w.split(" ", 2)[1] for c in cases for w in c["warnings"]}
-    assert {"1.03", "the", "bending"} <= kinds and any(not c["warnings"] for c in cases)
+    assert {"1.03", "the", "bending", "0.2"} <= kinds and any(not c["warnings"] for c in cases)
     body = []
     for k, case in enumerate(cases):
         pairs = ", ".join(f"[{lit(a)}, {lit(b)}]" for a, b in case["values"].items())

@@ -58,6 +58,8 @@ WARNINGS: tuple[dict[str, Any], ...] = (
     {"wall": 10.0},
     {"df": 30.0, "zc": 44, "zf": 40, "material": "pla", "wall": 2.0, "h": 2.0, "tooth": "involute"},
     {"df": 30.0, "zc": 44, "zf": 40, "material": "pla", "wall": 1.5, "h": 1.5, "tooth": "cycloid", "lambda": 1.02},
+    {"preload": 0.2, "tip_clearance": 0.15},
+    {"preload": 0.1, "clearance": 0.1},
 )
 #: Warnings of the Python report that need what the native library does not compute (the assembled line,
 #: the cam's hoop strain, undercut): by their first words.
