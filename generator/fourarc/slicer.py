@@ -57,12 +57,23 @@ def parse_gcode(text: str) -> Sliced:
     return Sliced(parse_duration(t.group(1)), float(g.group(1)))
 
 
+#: PrusaSlicer's options for asking where a part needs support: automatic supports at the
+#: usual 45 deg rule (the slope from horizontal below which it supports an overhang).
+ASK_FOR_SUPPORT = ("--support-material", "--support-material-auto", "--support-material-threshold", "45")
+
+
 def slice_part(mesh: Path, ini: Path | None = None, timeout: float = 600.0) -> Sliced:
     """Slice an STL or 3MF with ``ini`` (PrusaSlicer's .ini; None: the 3MF's own settings)."""
+    return parse_gcode(slice_gcode(mesh, ini, timeout))
+
+
+def slice_gcode(mesh: Path, ini: Path | None = None, timeout: float = 600.0, options: tuple[str, ...] = ()) -> str:
+    """PrusaSlicer's G-code for an STL or 3MF with ``ini`` and then ``options`` (its command-line
+    settings, e.g. :data:`ASK_FOR_SUPPORT`)."""
     exe = slicer_command()
     with tempfile.TemporaryDirectory(prefix="fourarc-slice-") as tmp:
         out = Path(tmp) / f"{mesh.stem}.gcode"
-        cmd = [exe, "--export-gcode", *(["--load", str(ini)] if ini else []), str(mesh), "-o", str(out)]
+        cmd = [exe, "--export-gcode", *(["--load", str(ini)] if ini else []), *options, str(mesh), "-o", str(out)]
         try:
             proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
         except subprocess.TimeoutExpired:
@@ -71,4 +82,37 @@ def slice_part(mesh: Path, ini: Path | None = None, timeout: float = 600.0) -> S
             last = [ln for ln in (proc.stderr + proc.stdout).splitlines() if ln.strip() and "[trace]" not in ln]
             raise SlicerError(f"{mesh.stem}: PrusaSlicer failed (exit {proc.returncode}): "
                               f"{(last[-1] if last else 'no message')[:300]}")
-        return parse_gcode(out.read_text(encoding="utf-8", errors="replace"))
+        return out.read_text(encoding="utf-8", errors="replace")
+
+
+
+def support_islands(gcode: str, width: float = 0.45, kind: str = "Support material interface") -> list:
+    """Where PrusaSlicer extrudes support, seen from above: the union of its paths of ``kind``
+    (``;TYPE:`` comment; the interface is the layer under the part, so its islands are what the
+    part rests on, without the support's widened foot), each ``width`` mm wide, as shapely
+    polygons in the G-code's bed coordinates, largest first. Empty when the part needs none."""
+    import numpy as np
+    import shapely
+
+    segments: list[tuple[float, float, float, float]] = []
+    x = y = e = 0.0
+    support = False
+    for line in gcode.splitlines():
+        if line.startswith(";TYPE:"):
+            support = line[6:].strip() == kind
+            continue
+        if line.startswith("G92") and " E" in line:
+            e = float(line.split(" E", 1)[1].split()[0])
+            continue
+        if not line.startswith("G1 "):
+            continue
+        words = {w[0]: float(w[1:]) for w in line.split(";", 1)[0].split()[1:] if w[0] in "XYE" and len(w) > 1}
+        nx, ny, ne = words.get("X", x), words.get("Y", y), words.get("E", e)
+        if support and ne > e and (nx, ny) != (x, y):
+            segments.append((x, y, nx, ny))
+        x, y, e = nx, ny, ne
+    if not segments:
+        return []
+    xy = np.asarray(segments).reshape(-1, 2, 2)
+    paths = shapely.buffer(shapely.linestrings(xy), 0.5 * width, quad_segs=2)
+    return sorted(shapely.get_parts(shapely.union_all(paths)), key=lambda g: -g.area)
