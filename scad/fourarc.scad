@@ -1497,14 +1497,14 @@ function fourarc_layout(d) =
     assert(margin >= 0, _fa_root_message(fourarc_root_hint(d)))
     let (cup = is_undef(g("cup_length")) ? 0.8 * g("df") : g("cup_length"),
          wall_out = min(R + 0.5 * wall, R + root_offset - 0.02),
-         least = g("band_width") + _fa_band_chamfer(d, wall_out) + g("diaphragm") + 2)
+         least = g("band_width") + _fa_band_chamfer(d, wall_out) + g("diaphragm") + 2, hub = fourarc_hub_size(d))
     assert(cup >= least,
            str("cup_length: ", _fa_fixed(cup, 1), " mm leaves no wall between band (with its chamfer) and diaphragm (needs > ",
                _fa_fixed(least, 1), " mm)"))
-    assert(cup - g("band_width") - g("diaphragm") >= fourarc_hub_size(d)[1] + 1,
-           str("cup_length: ", _fa_fixed(cup, 1), " mm leaves the ", _fa_fixed(fourarc_hub_size(d)[1], 1),
+    assert(cup - g("band_width") - g("diaphragm") >= hub[1] + 1,
+           str("cup_length: ", _fa_fixed(cup, 1), " mm leaves the ", _fa_fixed(hub[1], 1),
                " mm set-screw hub on the cam no room under the diaphragm (needs >= ",
-               _fa_fixed(g("band_width") + g("diaphragm") + fourarc_hub_size(d)[1] + 1, 1), " mm)"))
+               _fa_fixed(g("band_width") + g("diaphragm") + hub[1] + 1, 1), " mm)"))
     let (wall_in = R - 0.5 * wall,
          bearing = _fa_bearing(g("bearing")),
          // a printed cam perimeter-matched to the flex bore at cam_fit = 0 (generator/fourarc/geometry/fits.py)
@@ -1537,8 +1537,8 @@ function fourarc_layout(d) =
     assert(g("set_screw") == 0 || (g("set_screw") >= _FA_M3_HOLE[0] && g("set_screw") <= _FA_M3_HOLE[1]),
            str("set_screw: the hub takes an M3 grub screw: a ", _FA_M3_HOLE[0], "-", _FA_M3_HOLE[1],
                " mm hole, or 0 for none (got ", g("set_screw"), " mm)"))
-    assert(0.5 * fourarc_hub_size(d)[0] <= inner - 1,
-           str("set_screw: the ", _fa_fixed(fourarc_hub_size(d)[0], 1), " mm set-screw hub is wider than the cam ",
+    assert(0.5 * hub[0] <= inner - 1,
+           str("set_screw: the ", _fa_fixed(hub[0], 1), " mm set-screw hub is wider than the cam ",
                "allows (short radius ", _fa_fixed(inner, 1), " mm); use set_screw = 0 or a smaller shaft_diameter"))
     assert(g("head_clearance") >= _FA_MOTOR_SCREW_HEAD + 0.5,
            str("head_clearance: ", g("head_clearance"), " mm leaves no room under the cam for the motor screws' ",
