@@ -1,0 +1,105 @@
+"""The calibration set of ``fourarc coupons``: the coupons (:mod:`fourarc.parts.coupons`), each with
+its print estimate, and each tooth ring with the rigid simulation's backlash at its clearance.
+
+``coupons.json`` is :func:`records`; the printed card (:mod:`fourarc.emit.card`) shows the same rows.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .geometry.design import Design
+from .parts.coupons import DEFAULT_LADDER, LAYER_HEIGHT, Coupon, Kind, at_clearance, coupon_estimate, coupon_set
+from .parts.mesh import mesh_volume
+from .parts.printing import MACHINE, RATES, line_area
+
+#: Steps over one mesh period of each ring's prediction (as ``make wave-generators``).
+PREDICT_STEPS = 60
+
+
+@dataclass(frozen=True)
+class RingPrediction:
+    """A tooth ring's rigid figures: total backlash (both ways) over the mesh period, arcmin, on the
+    as-assembled line (with the design's preload and cam fit); the printed pair's deepest rigid
+    interference at zero torque, mm (a tight ring's, which the parts must take elastically)."""
+
+    backlash_min_arcmin: float
+    backlash_max_arcmin: float
+    interference_mm: float
+    line: str
+
+
+def predict_ring(design: Design, clearance: float, steps: int = PREDICT_STEPS) -> RingPrediction:
+    """What ``fourarc simulate`` predicts for the drive with flank and tip clearance ``clearance`` (mm)."""
+    from .sim import printed_contact, printed_penetration, simulate
+
+    ring = at_clearance(design, clearance)
+    contact, line = printed_contact(ring, simulate(ring, steps=steps))
+    total = contact.backlash_arcmin["ccw"] + contact.backlash_arcmin["cw"]
+    return RingPrediction(float(total.min()), float(total.max()),
+                          float(printed_penetration(ring, steps=steps).max()), line)
+
+
+def file_name(coupon: Coupon) -> str:
+    return f"{coupon.name}.stl"
+
+
+def records(design: Design, name: str, coupons: tuple[Coupon, ...],
+            predictions: dict[str, RingPrediction]) -> dict[str, Any]:
+    """The ``coupons.json`` object: one row per coupon (name, kind, parameter, value, file, notches,
+    volume and print estimate; tooth rings: the predicted backlash), plus the set's print estimate."""
+    rows, minutes = [], 0.0
+    for c in coupons:
+        estimate = coupon_estimate(c, design.params.material)
+        minutes += 60.0 * estimate.hours
+        body = c.part.body
+        row: dict[str, Any] = {
+            "name": c.name, "kind": c.kind, "parameter": c.parameter,
+            "value": c.values[0] if len(c.values) == 1 else list(c.values),
+            "file": file_name(c), "notches": c.notches[0] if len(c.notches) == 1 else list(c.notches),
+            "volume_mm3": round(mesh_volume(body.vertices, body.faces), 2),
+            "print_minutes": round(60.0 * estimate.hours, 2)}
+        if c.kind == Kind.TOOTH_RING:
+            pr = predictions[c.name]
+            row["predicted_backlash_arcmin"] = round(pr.backlash_max_arcmin, 3)
+            row["predicted_backlash_min_arcmin"] = round(pr.backlash_min_arcmin, 3)
+            row["rigid_interference_um"] = round(1000.0 * pr.interference_mm, 2)
+        rows.append(row)
+    line = (RATES.wall_speed, line_area_at())
+    return {
+        "design": name,
+        "ladder_mm": [c.values[0] for c in coupons if c.kind == Kind.TOOTH_RING],
+        "backlash_model": "rigid simulation (fourarc simulate's first contact, "
+                          f"{PREDICT_STEPS} steps), as assembled; total both ways, the period's maximum",
+        "notch_code": "a coupon at ladder position i (1 = smallest value) carries i notches; "
+                      "a plate's hole i has i notches on the edge beside it",
+        "print_estimate": {"minutes": round(minutes, 1), "layer_height_mm": LAYER_HEIGHT,
+                           "flow": f"walls at {line[0]:g} mm/s x {line[1]:.4f} mm^2 = {line[0] * line[1]:.2f} mm^3/s "
+                                   f"(fitted rates of parts/printing.py), capped at {MACHINE.max_flow:g} mm^3/s"},
+        "coupons": rows,
+    }
+
+
+def line_area_at() -> float:
+    """A wall line's cross-section (mm^2) at the coupons' layer height and the rings' 0.45 mm width."""
+    import dataclasses
+
+    from .parts.printing import SETTINGS
+
+    return line_area(dataclasses.replace(SETTINGS["circular_spline"], layer_height=LAYER_HEIGHT))
+
+
+def calibration_set(design: Design, name: str, ladder: tuple[float, ...] = DEFAULT_LADDER
+                    ) -> tuple[tuple[Coupon, ...], dict[str, Any]]:
+    """The coupons and their ``coupons.json`` object."""
+    coupons = coupon_set(design, ladder)
+    predictions = {c.name: predict_ring(design, c.values[0]) for c in coupons if c.kind == Kind.TOOTH_RING}
+    return coupons, records(design, name, coupons, predictions)
+
+
+def outlines_of(coupons: tuple[Coupon, ...]) -> dict[str, list[np.ndarray]]:
+    """Each coupon's top-view rings (outline first, then holes), mm, for the card."""
+    return {c.name: [c.part.body.layers[0].outline, *c.part.body.layers[0].holes] for c in coupons}
