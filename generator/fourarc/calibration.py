@@ -100,6 +100,27 @@ def calibration_set(design: Design, name: str, ladder: tuple[float, ...] = DEFAU
     return coupons, records(design, name, coupons, predictions)
 
 
-def outlines_of(coupons: tuple[Coupon, ...]) -> dict[str, list[np.ndarray]]:
-    """Each coupon's top-view rings (outline first, then holes), mm, for the card."""
-    return {c.name: [c.part.body.layers[0].outline, *c.part.body.layers[0].holes] for c in coupons}
+def top_view(coupon: Coupon):
+    """The coupon's top face as printed (its notches cut out): the union of its top triangles, shapely."""
+    import shapely
+
+    body = coupon.part.body
+    tri = body.vertices[body.faces]
+    top = float(body.vertices[:, 2].max())
+    up = np.all(np.abs(tri[:, :, 2] - top) < 1e-6, axis=1)
+    return shapely.union_all(shapely.polygons(tri[up][:, :, :2])).buffer(0)
+
+
+def outlines_of(coupons: tuple[Coupon, ...]) -> dict[str, dict[str, Any]]:
+    """For the card, per coupon: its top-view rings (outline first, then holes) and the centres of its
+    notches (where the top face lacks what the section has), mm."""
+    import shapely
+
+    out = {}
+    for c in coupons:
+        layer = c.part.body.layers[0]
+        section = shapely.Polygon(layer.outline, layer.holes)
+        cuts = [g for g in shapely.get_parts(section.difference(top_view(c))) if g.area > 0.1]
+        out[c.name] = {"rings": [layer.outline, *layer.holes],
+                       "notches": [np.asarray(g.centroid.coords[0]) for g in cuts]}
+    return out

@@ -38,23 +38,29 @@ def _value(row: Mapping[str, Any]) -> str:
     return " / ".join(f"{x:g}" for x in values) + " mm"
 
 
-def card_png(data: Mapping[str, Any], outlines: Mapping[str, Sequence[np.ndarray]]) -> bytes:
-    """The card as PNG bytes: ``data`` is the ``coupons.json`` object, ``outlines`` each coupon's
-    top-view rings by name (mm)."""
+def card_png(data: Mapping[str, Any], outlines: Mapping[str, Mapping[str, Any]]) -> bytes:
+    """The card as PNG bytes: ``data`` is the ``coupons.json`` object, ``outlines`` per coupon name
+    its top-view ``rings`` and its ``notches`` (centres, mm), drawn as red marks (enlarged)."""
     rows = data["coupons"]
     cols = 5
     grid = math.ceil(len(rows) / cols)
-    fig = plt.figure(figsize=(11.7, 3.0 + 2.3 * grid + 0.22 * len(rows)), dpi=110)
+    rings = sum(1 for row in rows if "predicted_backlash_arcmin" in row)
+    fig = plt.figure(figsize=(11.7, 2.4 + 2.3 * grid + 0.22 * rings), dpi=110)
     top = 1.0 - 0.5 / fig.get_figheight()
     fig.text(0.02, top, f"fourarc calibration coupons: {data['design']}", fontsize=14, weight="bold", va="top")
     fig.text(0.02, top - 0.3 / fig.get_figheight(),
              f"Labels: {data['notch_code']}. Print at {data['print_estimate']['layer_height_mm']:g} mm layers, "
-             f"about {data['print_estimate']['minutes']:.0f} min in all.", fontsize=8, va="top")
+             f"about {data['print_estimate']['minutes']:.0f} min in all.\nRed marks: where the notches are "
+             "(0.8 mm wide, 2 mm apart, cut 0.6 mm into the top face).", fontsize=8, va="top")
     cell_h = 2.3 / fig.get_figheight()
     for k, row in enumerate(rows):
         r, c = divmod(k, cols)
         ax = fig.add_axes([0.02 + c * 0.196, top - 0.6 / fig.get_figheight() - (r + 1) * cell_h, 0.18, cell_h * 0.8])
-        ax.add_patch(_patch(outlines[row["name"]], COLORS[row["kind"]]))
+        view = outlines[row["name"]]
+        ax.add_patch(_patch(view["rings"], COLORS[row["kind"]]))
+        if view["notches"]:
+            xy = np.asarray(view["notches"])
+            ax.plot(xy[:, 0], xy[:, 1], "v", color="red", ms=2.5)
         ax.autoscale_view()
         ax.set_aspect("equal")
         ax.axis("off")
@@ -80,7 +86,7 @@ def card_png(data: Mapping[str, Any], outlines: Mapping[str, Sequence[np.ndarray
                  f"{row['predicted_backlash_arcmin']:>17.2f}{row['rigid_interference_um']:>18.1f}",
                  family="monospace", fontsize=8, va="top")
     y -= 0.3 / fig.get_figheight()
-    fig.text(0.02, y, f"Backlash: {data['backlash_model']}. Print estimate: {data['print_estimate']['flow']}.",
+    fig.text(0.02, y, f"Backlash: {data['backlash_model']}.\nPrint estimate: {data['print_estimate']['flow']}.",
              fontsize=7, va="top")
     buf = io.BytesIO()
     fig.savefig(buf, format="png")

@@ -42,7 +42,8 @@ HUB_WALL = 3.0              # mm round the shaft bore
 FIT_RIM = 1.2               # mm: wall of the bearing-seat and cam-fit rims
 FIT_HEIGHT = 1.2
 PLATE_HEIGHT = 2.0          # mm: plates with a row of holes
-PLATE_MARGIN = 2.0          # mm of plate round each hole
+HOLE_PITCH = 11.0           # mm: five notches (8.8 mm) beside a hole leave 3 mm to the next group
+PLATE_MARGIN = 1.6          # mm of plate round each hole
 NOTCH_REACH = 0.6           # mm: notches reach this far in from the outer edge
 #: Coupons print at this layer height (the estimate's and the issue's 0.2 mm).
 LAYER_HEIGHT = 0.2
@@ -198,11 +199,11 @@ def fit_plates(design: Design, lay: Layout) -> list[Coupon]:
     out = []
     shaft = fit_ladder("shaft_fit", p.shaft_fit, 0.05, 5)
     bores = [measure.shaft_bore(csg.Shaft(p.shaft, p.shaft_diameter, v, p.shaft_flat, p.key_width), p.fn) for v in shaft]
-    out.append(hole_plate("fit_shaft", "shaft_fit", bores, shaft, max(p.shaft_diameter + 5.0, 10.0)))
+    out.append(hole_plate("fit_shaft", "shaft_fit", bores, shaft, max(p.shaft_diameter + 6.0, HOLE_PITCH)))
     taps = fit_ladder("tap_hole", p.tap_hole, 0.1, 5)
-    out.append(hole_plate("fit_tap_hole", "tap_hole", [_circle(v, p.fn) for v in taps], taps, 10.0))
+    out.append(hole_plate("fit_tap_hole", "tap_hole", [_circle(v, p.fn) for v in taps], taps, HOLE_PITCH))
     bolts = fit_ladder("housing_bolt_hole", p.housing_bolt_hole, 0.1, 5)
-    out.append(hole_plate("fit_bolt_hole", "housing_bolt_hole", [_circle(v, p.fn) for v in bolts], bolts, 10.0))
+    out.append(hole_plate("fit_bolt_hole", "housing_bolt_hole", [_circle(v, p.fn) for v in bolts], bolts, HOLE_PITCH))
     bearing = lay.output.bearing if lay.output is not None else None
     if isinstance(bearing, Bearing):  # the end cover's seat: the bearing's OD + 2 bearing_fit
         for i, v in enumerate(fit_ladder("bearing_fit", p.bearing_fit, 0.05, 3)):
