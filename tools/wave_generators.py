@@ -24,34 +24,27 @@ import sys
 import tempfile
 from pathlib import Path
 
-import manifold3d
-import numpy as np
 import trimesh
 
 from fourarc.build import generate_files
 from fourarc.geometry.design import Design
 from fourarc.params.config import design_name, read_printer, resolve
+from fourarc.parts import labels
 from fourarc.render import export
 
 STEP_MM = 0.05
-NOTCH = {"width": 0.8, "depth": 0.6, "length": 3.0, "pitch": 2.0, "inset": 2.0}  # mm
+NOTCH = {"width": labels.NOTCH_WIDTH, "depth": labels.NOTCH_DEPTH, "length": 3.0, "pitch": labels.NOTCH_PITCH,
+         "inset": 2.0}  # mm
 
 
 def notched(mesh: trimesh.Trimesh, count: int, short_radius: float, top: float) -> trimesh.Trimesh:
     """The mesh with ``count`` notches cut down from height ``top`` (mm: the cam's top face, below the
-    set-screw hub's), inside the +y short-axis edge (manifold3d)."""
+    set-screw hub's), inside the +y short-axis edge (:func:`fourarc.parts.labels.notched`)."""
     if count == 0:
         return mesh
-    solid = manifold3d.Manifold(manifold3d.Mesh(vert_properties=np.asarray(mesh.vertices, dtype=np.float32),
-                                                tri_verts=np.asarray(mesh.faces, dtype=np.uint32)))
     y1 = short_radius - NOTCH["inset"]
-    for i in range(count):
-        x = (i - 0.5 * (count - 1)) * NOTCH["pitch"]
-        box = manifold3d.Manifold.cube([NOTCH["width"], NOTCH["length"], NOTCH["depth"] + 1.0]).translate(
-            [x - 0.5 * NOTCH["width"], y1 - NOTCH["length"], top - NOTCH["depth"]])
-        solid = solid - box
-    out = solid.to_mesh()
-    return trimesh.Trimesh(np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=True)
+    v, f = labels.notched(mesh.vertices, mesh.faces, count, y1 - NOTCH["length"], y1, top)
+    return trimesh.Trimesh(v, f, process=True)
 
 
 def predict(design: Design) -> dict:
