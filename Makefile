@@ -14,7 +14,7 @@ DESIGN  ?=
 FORMAT  ?= stl
 
 .PHONY: all print examples test test-slow step bench images generate readme golden scad clean openscad gmsh-libs web test-web \
-        prusa-slicer slice wave-generators
+        prusa-slicer slice wave-generators coupons
 
 all: print
 
@@ -52,6 +52,11 @@ print: $(RUN) openscad
 # (build/stl/<design>/wave_generators/; DESIGN=examples/x.toml for another design)
 wave-generators: $(RUN) openscad
 	$(PY) tools/wave_generators.py $(if $(DESIGN),--config "$(DESIGN)") $(if $(PRINTER),--printer "$(PRINTER)")
+
+# calibration coupons (tooth rings at a clearance ladder, band, cam, fit plates), coupons.json and a card
+# (build/stl/<design>/coupons/; DESIGN=examples/x.toml, PRINTER=printer.toml as for the other targets)
+coupons: $(RUN)
+	$(FOURARC) coupons $(if $(DESIGN),--config "$(DESIGN)") $(if $(PRINTER),--printer "$(PRINTER)")
 
 examples: $(RUN) openscad
 	@for f in examples/*.toml; do $(FOURARC) print --config $$f --format $(FORMAT) || exit 1; done

@@ -1,0 +1,214 @@
+"""`fourarc coupons` (parts/coupons.py, calibration.py, emit/card.py): watertight STLs that coupons.json
+describes, tooth spaces identical to the circular spline's at each clearance, notch labels that read
+back to their values, the print estimate, no overhangs, bad input refused, the printer profile applied."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shapely
+import trimesh
+
+from conftest import HEAVY_EXAMPLES
+from fourarc.cli import main
+from fourarc.geometry import outlines
+from fourarc.geometry.design import Design
+from fourarc.params.config import resolve
+from fourarc.parts import coupons as cp
+from fourarc.parts import drive, labels, measure
+from stl import overhang_regions, slice_polygons
+
+
+def run_coupons(out: Path, *extra: str) -> dict:
+    assert main(["coupons", "--out", str(out), *extra]) == 0
+    return json.loads((out / "coupons.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def default_set(tmp_path_factory):
+    """The default design's coupons, written once by the CLI: (folder, coupons.json, meshes by file)."""
+    out = tmp_path_factory.mktemp("coupons") / "set"
+    data = run_coupons(out)
+    meshes = {row["file"]: trimesh.load(out / row["file"], force="mesh") for row in data["coupons"]}
+    return out, data, meshes
+
+
+def check_set(out: Path, data: dict, meshes: dict) -> None:
+    """Every STL closed and described by coupons.json, and nothing else in the folder but the card."""
+    rows = data["coupons"]
+    assert sorted(p.name for p in out.iterdir()) == sorted([r["file"] for r in rows] + ["coupons.json",
+                                                                                        "coupons_card.png"])
+    assert len({r["name"] for r in rows}) == len(rows)
+    kinds = {r["kind"] for r in rows}
+    assert kinds == {"tooth_ring", "flex_band", "cam", "fit_plate"}
+    for r in rows:
+        mesh = meshes[r["file"]]
+        assert mesh.is_watertight and mesh.body_count == 1, r["name"]
+        assert r["volume_mm3"] > 0
+        assert mesh.volume == pytest.approx(r["volume_mm3"], rel=1e-4)  # float32 STL of the same mesh
+        assert mesh.bounds[0, 2] == pytest.approx(0.0, abs=1e-6)  # print-oriented: on the bed
+        assert (r["kind"] == "tooth_ring") == ("predicted_backlash_arcmin" in r)
+    assert (out / "coupons_card.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_default_set_is_watertight_and_matches_coupons_json(default_set):
+    out, data, meshes = default_set
+    check_set(out, data, meshes)
+    rings = [r for r in data["coupons"] if r["kind"] == "tooth_ring"]
+    assert [r["value"] for r in rings] == list(cp.DEFAULT_LADDER) == data["ladder_mm"]
+    # backlash grows with clearance once the ring is open; the tight ones are rigidly interfering
+    backlash = [r["predicted_backlash_arcmin"] for r in rings]
+    assert all(b1 > b0 for b0, b1 in zip(backlash[1:], backlash[2:]))
+    assert rings[0]["rigid_interference_um"] > 40.0 and rings[-1]["rigid_interference_um"] == 0.0
+
+
+def test_json_flag_prints_the_same_object(tmp_path, capsys):
+    assert main(["coupons", "--out", str(tmp_path / "a"), "--ladder", "0.1", "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed == json.loads((tmp_path / "a" / "coupons.json").read_text())
+
+
+def _bore_polygon(region) -> shapely.Polygon:
+    """The toothed bore (the hole round the axis) of a ring's or circular spline's section."""
+    polys = shapely.get_parts(region)
+    for poly in polys:
+        for ring in poly.interiors:
+            bore = shapely.Polygon(ring)
+            if bore.contains(shapely.Point(0.0, 0.0)):
+                return bore
+    raise AssertionError("no bore round the axis")
+
+
+def _space(bore: shapely.Polygon, zc: int, r_cut: float) -> shapely.Geometry:
+    """Tooth space 0 (centred on +x): the bore within half a pitch of +x, outside radius r_cut."""
+    a = np.linspace(-math.pi / zc, math.pi / zc, 65)
+    r = 2.0 * float(np.max(np.abs(bore.bounds)))
+    sector = shapely.Polygon(np.vstack([[0.0, 0.0], np.column_stack([r * np.cos(a), r * np.sin(a)])]))
+    return bore.intersection(sector).difference(shapely.Point(0, 0).buffer(r_cut, quad_segs=256))
+
+
+@pytest.mark.parametrize("clearance", [0.0, 0.05, 0.2])
+def test_a_rings_tooth_space_is_the_circular_splines_at_its_clearance(clearance):
+    """The drive's circular spline built at that clearance (its emitted CSG, evaluated) and the ring's bore."""
+    design = Design(resolve(None, {"clearance": clearance}))
+    part = drive.circular_spline(design, drive.layout(design))
+    reference = _bore_polygon(measure.shape2d(part.body.shape, design.params.fn))
+    ring = cp.tooth_ring(Design(resolve(None)), clearance, 0)
+    layer = ring.part.body.layers[0]
+    bore = _bore_polygon(shapely.Polygon(layer.outline, layer.holes))
+    r_cut = float(np.hypot(*np.asarray(reference.exterior.coords).T).min()) + 0.05  # over the tip land
+    a, b = _space(reference, design.params.zc, r_cut), _space(bore, design.params.zc, r_cut)
+    assert a.area > 0.1  # a real tooth space, mm^2
+    assert a.symmetric_difference(b).area < 1e-4 * a.area
+
+
+def test_the_printed_ring_carries_the_bore_at_its_clearance_negative_too(default_set):
+    """The STL's mid-height section against printed_circular_outline of the design at -0.05 mm."""
+    _, data, meshes = default_set
+    row = next(r for r in data["coupons"] if r["kind"] == "tooth_ring" and r["value"] < 0)
+    section = slice_polygons(meshes[row["file"]], 0.5 * cp.RING_HEIGHT)[0]
+    design = Design(resolve(None))
+    reference = shapely.Polygon(outlines.printed_circular_outline(cp.at_clearance(design, row["value"])))
+    nominal = shapely.Polygon(outlines.circular_outline(design))
+    bore = _bore_polygon(section)
+    r_cut = float(np.hypot(*np.asarray(reference.exterior.coords).T).min()) + 0.05
+    a, b = _space(reference, design.params.zc, r_cut), _space(bore, design.params.zc, r_cut)
+    assert a.symmetric_difference(b).area < 1e-4 * a.area
+    assert reference.area < nominal.area  # a negative clearance closes the bore
+
+
+def _notch_groups(mesh: trimesh.Trimesh) -> list[tuple[float, int]]:
+    """(x centre, notch count) of each row of notches, read from the STL: the top face's section less
+    the section just under the notches, in pieces, grouped where they are under 1.5 pitches apart."""
+    top = mesh.bounds[1, 2]
+    above = shapely.union_all(slice_polygons(mesh, top - 0.5 * labels.NOTCH_DEPTH))
+    below = shapely.union_all(slice_polygons(mesh, top - labels.NOTCH_DEPTH - 0.1))
+    pieces = [g for g in shapely.get_parts(below.difference(above)) if g.area > 0.1]
+    xs = sorted(g.centroid.x for g in pieces)
+    groups: list[list[float]] = []
+    for x in xs:
+        if groups and x - groups[-1][-1] < 1.5 * labels.NOTCH_PITCH:
+            groups[-1].append(x)
+        else:
+            groups.append([x])
+    return [(float(np.mean(g)), len(g)) for g in groups]
+
+
+def test_notch_labels_decode_to_their_values(default_set):
+    _, data, meshes = default_set
+    decoded = 0
+    for row in data["coupons"]:
+        groups = _notch_groups(meshes[row["file"]])
+        counts = [n for _, n in groups]
+        if row["kind"] == "tooth_ring":  # i notches = the ladder's i-th clearance
+            assert counts == [row["notches"]]
+            assert data["ladder_mm"][counts[0] - 1] == row["value"]
+            decoded += 1
+        elif isinstance(row["value"], list):  # a plate: hole i (left to right) has i notches
+            assert counts == row["notches"] == list(range(1, len(row["value"]) + 1))
+            decoded += len(counts)
+        elif row["kind"] == "fit_plate":
+            assert counts == [row["notches"]]
+            decoded += 1
+        else:
+            assert counts == []  # the band and the cam are unlabelled
+    assert decoded >= 6 + 3 * 5
+
+
+def test_the_set_prints_in_under_90_minutes_at_02_mm_layers(default_set):
+    _, data, _ = default_set
+    estimate = data["print_estimate"]
+    assert estimate["layer_height_mm"] == 0.2
+    assert sum(r["print_minutes"] for r in data["coupons"]) == pytest.approx(estimate["minutes"], abs=0.1)
+    assert 30.0 < estimate["minutes"] < 90.0
+
+
+def test_no_coupon_needs_support(default_set):
+    _, _, meshes = default_set
+    for name, mesh in meshes.items():
+        assert overhang_regions(mesh) == [], name
+
+
+@pytest.mark.parametrize("argv, param", [
+    (["--ladder", "0.05,abc"], "ladder"),
+    (["--ladder", "0.7"], "ladder"),
+    (["--ladder", "0.1,0.1"], "ladder"),
+    (["--set", "zc=3"], "zc"),
+])
+def test_bad_input_exits_2_naming_the_parameter_and_writes_nothing(tmp_path, capsys, argv, param):
+    out = tmp_path / "out"
+    assert main(["coupons", "--out", str(out), *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and param in err
+    assert not out.exists()
+
+
+def test_the_printer_profile_sets_the_fits_and_the_name(tmp_path, capsys):
+    profile = tmp_path / "printer.toml"
+    profile.write_text("tap_hole = 2.7\ncam_fit = 0.05\nshaft_fit = 0.15\n")
+    data = run_coupons(tmp_path / "p", "--printer", str(profile), "--ladder", "0.1")
+    by_name = {r["name"]: r for r in data["coupons"]}
+    assert by_name["fit_tap_hole"]["value"][2] == 2.7  # the ladder's centre is the profile's value
+    assert by_name["fit_shaft"]["value"][2] == 0.15
+    assert by_name["cam"]["value"] == 0.05
+    assert sorted(r["value"] for r in data["coupons"] if r["parameter"] == "cam_fit") == [0.0, 0.05, 0.1]
+    assert data["design"].startswith("robot_joint_40-")  # a profile renames the design, as in every command
+
+
+@pytest.mark.parametrize("example", [p for p in HEAVY_EXAMPLES if p.stem != "robot_joint_40"] or [None],
+                         ids=lambda p: p.stem if p else "none")
+def test_every_example_writes_a_watertight_set(tmp_path, example):
+    if example is None:
+        pytest.skip("the other examples run with FOURARC_SLOW=1")
+    out = tmp_path / example.stem
+    data = run_coupons(out, "--config", str(example))
+    meshes = {row["file"]: trimesh.load(out / row["file"], force="mesh") for row in data["coupons"]}
+    check_set(out, data, meshes)
+    assert data["print_estimate"]["minutes"] < 90.0
+    for name, mesh in meshes.items():
+        assert overhang_regions(mesh) == [], name
+
