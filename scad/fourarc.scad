@@ -1807,24 +1807,10 @@ module fourarc_circular_spline(d) {
     lay = fourarc_layout(d);
     fn = fourarc_get(d, "fn");
     n = fourarc_get(d, "housing_bolts");
-    c = fourarc_flank_clearance(d);
-    zc = fourarc_get(d, "zc");
-    radii = _fa_tip_root_radii(d);
     linear_extrude(height = fourarc_get(d, "head_clearance") + fourarc_get(d, "band_width"), convexity = 10)
         difference() {
             circle(d = fourarc_get(lay, "housing_d"), $fn = fn);
-            offset(r = -fourarc_get(d, "tip_radius"), $fn = fn) offset(r = fourarc_get(d, "tip_radius"), $fn = fn)
-                if (c[1] > c[0])  // tips and roots opened further, then the zone's step rounded (an opening)
-                    offset(r = fourarc_get(d, "tip_radius"), $fn = fn) offset(r = -fourarc_get(d, "tip_radius"), $fn = fn)
-                        union() {
-                            offset(r = c[0], $fn = fn) fourarc_circular_outline(d);
-                            polygon(_fa_zone_circle(radii[0] + c[1], zc));
-                            difference() {
-                                offset(r = c[1], $fn = fn) fourarc_circular_outline(d);
-                                polygon(_fa_zone_circle(radii[1] - _FA_ROOT_ZONE_MODULES * fourarc_design_mt(d), zc));
-                            }
-                        }
-                else offset(r = c[0], $fn = fn) fourarc_circular_outline(d);
+            _fa_printed_bore(d);
             for (i = [0 : n - 1]) rotate(30 + i * 360 / n) translate([0.5 * fourarc_get(lay, "housing_bolt_circle"), 0])
                 circle(d = fourarc_get(d, "housing_bolt_hole"), $fn = fn);
         }
@@ -1921,6 +1907,27 @@ module fourarc_drive(d, part = "all", explode = 0) {
 
 
 // Section: Private helpers
+
+// the circular spline's bore as printed (2-D): flanks opened by flank_clearance, tips and roots by
+// tip_clearance, tips rounded (geometry/outlines.py printed_circular_outline); also the coupon rings'
+module _fa_printed_bore(d) {
+    fn = fourarc_get(d, "fn");
+    c = fourarc_flank_clearance(d);
+    zc = fourarc_get(d, "zc");
+    radii = _fa_tip_root_radii(d);
+    offset(r = -fourarc_get(d, "tip_radius"), $fn = fn) offset(r = fourarc_get(d, "tip_radius"), $fn = fn)
+        if (c[1] > c[0])  // tips and roots opened further, then the zone's step rounded (an opening)
+            offset(r = fourarc_get(d, "tip_radius"), $fn = fn) offset(r = -fourarc_get(d, "tip_radius"), $fn = fn)
+                union() {
+                    offset(r = c[0], $fn = fn) fourarc_circular_outline(d);
+                    polygon(_fa_zone_circle(radii[0] + c[1], zc));
+                    difference() {
+                        offset(r = c[1], $fn = fn) fourarc_circular_outline(d);
+                        polygon(_fa_zone_circle(radii[1] - _FA_ROOT_ZONE_MODULES * fourarc_design_mt(d), zc));
+                    }
+                }
+        else offset(r = c[0], $fn = fn) fourarc_circular_outline(d);
+}
 
 _FA_PARTS = [["all"], ["wave_generator"], ["flex_spline"], ["circular_spline"], ["motor_mount"], ["housing"],
              ["output_flange"], ["end_cover"], ["assembly"]];
@@ -2530,3 +2537,79 @@ function _fa_output_bearing(d, bolt_r, hole_r, centre_r, housing_r) =
           assert(fits(b), str("output_bearing: ", name, " (", fourarc_bearing_bore(b), "x", fourarc_bearing_od(b), " mm) does not fit inside the output ",
                               "bolt circle ", 2 * bolt_r, " mm and around the centre hole"))
           b;
+
+
+// Section: Calibration coupons (fourarc coupons)
+//   The tooth-ring coupon of parts/coupons.py: a short ring whose tooth spaces are the circular
+//   spline's own at a trial clearance, with a font-free notch label.  `fourarc coupons` writes the
+//   whole set (band, cam, fit plates) and its card; this is the ring alone, for a maker with OpenSCAD only.
+
+// Function: fourarc_coupon_design()
+// Synopsis: The design with flank and tip clearance both set to a trial clearance (may be negative).
+// Usage:
+//   dc = fourarc_coupon_design(design, clearance);
+// Description:
+//   Replaces the two values without the schema's range check: a coupon may sit tighter than any
+//   drive is allowed to (parts/coupons.py at_clearance).
+// Arguments:
+//   design = from fourarc_design()
+//   clearance = trial clearance, mm (-0.2 to 0.5)
+// Example:
+//   dc = fourarc_coupon_design(fourarc_design(), -0.05);
+function fourarc_coupon_design(d, clearance) =
+    assert(is_num(clearance) && clearance >= -0.2 && clearance <= 0.5,
+           str("clearance: ", clearance, " mm is outside -0.2 to 0.5 mm"))
+    [for (p = d) p[0] == "flank_clearance" || p[0] == "tip_clearance" ? [p[0], clearance] : p];
+
+// Function: fourarc_coupon_ring_radius()
+// Synopsis: The tooth-ring coupon's outer radius, mm: the nominal spaces' root radius + clearance + 1.4 mm.
+// Usage:
+//   r = fourarc_coupon_ring_radius(design, clearance);
+// Arguments:
+//   design = from fourarc_design()
+//   clearance = trial clearance, mm
+// Example:
+//   echo(fourarc_coupon_ring_radius(fourarc_design(), 0.05));
+function fourarc_coupon_ring_radius(d, clearance) =
+    (fourarc_get(d, "tooth") == "conjugate" ? fourarc_conjugate_root(d) : fourarc_tooth_high(fourarc_circular_space(d)))
+    + clearance + _FA_COUPON_RING_WALL;  // the root fourarc_layout() takes
+
+// Module: fourarc_coupon_ring()
+// Synopsis: A 1.2 mm tooth ring with the circular spline's tooth spaces at `clearance`, `notches` notches at +y.
+// Usage:
+//   fourarc_coupon_ring(design, clearance, [notches]);
+// Description:
+//   The bore is the circular spline's printed bore of fourarc_coupon_design(design, clearance)
+//   (the same module as fourarc_circular_spline()), in a circle of fourarc_coupon_ring_radius()
+//   ($fn = 4 fn).  `notches` notches (0.8 mm wide, 2 mm apart, 0.6 mm deep, 0.6 mm into the rim) in
+//   its top face at +y: the ladder position (parts/labels.py).  Print it flat; turn the flex band
+//   coupon through it on the cam coupon (README: calibration).
+// Arguments:
+//   design = from fourarc_design()
+//   clearance = flank and tip clearance, mm (-0.2 to 0.5)
+//   notches = label, 0 to 8.  Default: 0
+// Example:
+//   fourarc_coupon_ring(fourarc_design([["tooth", "involute"]]), 0.05, 3);
+module fourarc_coupon_ring(d, clearance, notches = 0) {
+    assert(is_num(notches) && notches >= 0 && notches <= 8 && notches == floor(notches),
+           str("notches: ", notches, " is not a whole number 0 to 8"));
+    dc = fourarc_coupon_design(d, clearance);
+    fn = 4 * fourarc_get(d, "fn");
+    r = fourarc_coupon_ring_radius(dc, clearance);
+    edge = r * cos(180 / fn);
+    difference() {
+        linear_extrude(height = _FA_COUPON_RING_HEIGHT, convexity = 10)
+            difference() { circle(r = r, $fn = fn); _fa_printed_bore(dc); }
+        if (notches > 0) for (i = [0 : notches - 1])
+            translate([(i - 0.5 * (notches - 1)) * _FA_NOTCH_PITCH - 0.5 * _FA_NOTCH_WIDTH, edge - _FA_NOTCH_REACH,
+                       _FA_COUPON_RING_HEIGHT - _FA_NOTCH_DEPTH])
+                cube([_FA_NOTCH_WIDTH, r + 1 - edge + _FA_NOTCH_REACH, _FA_NOTCH_DEPTH + 1]);
+    }
+}
+
+_FA_COUPON_RING_HEIGHT = 1.2;  // parts/coupons.py RING_HEIGHT
+_FA_COUPON_RING_WALL = 1.4;    // RING_WALL
+_FA_NOTCH_REACH = 0.6;         // NOTCH_REACH
+_FA_NOTCH_WIDTH = 0.8;         // parts/labels.py
+_FA_NOTCH_DEPTH = 0.6;
+_FA_NOTCH_PITCH = 2.0;

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -212,3 +213,29 @@ def test_every_example_writes_a_watertight_set(tmp_path, example):
     for name, mesh in meshes.items():
         assert overhang_regions(mesh) == [], name
 
+
+
+NATIVE_CASES = [({"tooth": "involute"}, 0.05)] + ([({}, -0.05)] if os.environ.get("FOURARC_SLOW") else [])
+
+
+@pytest.mark.parametrize("values, clearance", NATIVE_CASES, ids=lambda v: str(v))
+def test_the_native_ring_coupon_is_the_python_one(tmp_path, values, clearance):
+    """scad/fourarc.scad fourarc_coupon_ring() against parts/coupons.py at one ladder value: volume to
+    1e-5, and sections through the ring and through its notches to 1e-4 of their area."""
+    from native_driver import LIBRARY, lit, run
+
+    index = 2
+    scad = tmp_path / "ring.scad"
+    scad.write_text(f"use <{LIBRARY}>\nfourarc_coupon_ring(fourarc_design({lit([[k, v] for k, v in values.items()])}), "
+                    f"{lit(clearance)}, {index + 1});\n", encoding="utf-8")
+    out = tmp_path / "ring.stl"
+    proc = run(["--hardwarnings", "--export-format", "binstl", "-o", str(out), str(scad)], timeout=300)
+    assert proc.returncode == 0 and "ERROR" not in proc.stderr, proc.stderr[-800:]
+    native = trimesh.load(out, force="mesh")
+    ring = cp.tooth_ring(Design(resolve(None, values)), clearance, index).part.body
+    python = trimesh.Trimesh(ring.vertices, ring.faces)
+    assert native.is_watertight
+    assert native.volume == pytest.approx(python.volume, rel=1e-5)
+    for z in (0.3, cp.RING_HEIGHT - 0.5 * labels.NOTCH_DEPTH):
+        a, b = slice_polygons(native, z)[0], slice_polygons(python, z)[0]
+        assert a.symmetric_difference(b).area < 1e-4 * b.area, z

@@ -61,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
         for row in data["coupons"]:
             extra = f", backlash {row['predicted_backlash_arcmin']:.2f} arcmin" if "predicted_backlash_arcmin" in row else ""
             print(f"{row['file']}: {row['parameter']} = {row['value']}{extra}")
-    print(f"{name}: {len(coupons)} coupons, about {data['print_estimate']['minutes']:.0f} min at "
+    print(f"{name}: {len(coupons)} coupons, about {data['print_estimate']['minutes']:.1f} min at "
           f"{data['print_estimate']['layer_height_mm']:g} mm layers, in {out} (card: {CARD})",
           file=sys.stderr if args.json else sys.stdout)
     return 0

@@ -119,11 +119,17 @@ def ring_bore(design: Design, clearance: float) -> np.ndarray:
     return outlines.printed_circular_outline(at_clearance(design, clearance))
 
 
+def ring_radius(design: Design, clearance: float) -> float:
+    """The tooth ring's outer radius, mm: the nominal tooth spaces' root radius (the drive's layout takes
+    the same) opened by the clearance, plus RING_WALL (the native fourarc_coupon_ring() uses the same rule)."""
+    return design.circular_space.high_radius + clearance + RING_WALL
+
+
 def tooth_ring(design: Design, clearance: float, index: int) -> Coupon:
     """A RING_HEIGHT ring with the circular spline's tooth spaces at ``clearance``, RING_WALL of rim
     beyond its deepest space, ``index + 1`` notches on the rim at +y."""
     bore = ring_bore(design, clearance)
-    r_out = float(np.hypot(*bore.T).max()) + RING_WALL
+    r_out = ring_radius(design, clearance)
     outer = csg.circle_points(2.0 * r_out, 4 * design.params.fn)
     part = _part(f"tooth_ring_{index + 1}", f"tooth ring, clearance {clearance:+.2f} mm",
                  Polygon(outer, [bore]), RING_HEIGHT, "steelblue")
