@@ -9,12 +9,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+import math
+
 import numpy as np
 
 from .geometry.design import Design
 from .parts.coupons import DEFAULT_LADDER, LAYER_HEIGHT, Coupon, Kind, at_clearance, coupon_estimate, coupon_set
 from .parts.mesh import mesh_volume
+from .params.schema import ParamError
 from .parts.printing import MACHINE, RATES, line_area
+
+#: The tooth rings' clearances must lie in this range, mm (the native fourarc_coupon_design() asserts the same).
+LADDER_RANGE = (-0.2, 0.5)
 
 #: Steps over one mesh period of each ring's prediction (as ``make wave-generators``).
 PREDICT_STEPS = 60
@@ -41,6 +47,19 @@ def predict_ring(design: Design, clearance: float, steps: int = PREDICT_STEPS) -
     total = contact.backlash_arcmin["ccw"] + contact.backlash_arcmin["cw"]
     return RingPrediction(float(total.min()), float(total.max()),
                           float(printed_penetration(ring, steps=steps).max()), line)
+
+
+def check_ladder(ladder: tuple[float, ...]) -> tuple[float, ...]:
+    """The ladder sorted, or ParamError naming ``ladder``: 1-8 distinct values in LADDER_RANGE (mm)."""
+    lo, hi = LADDER_RANGE
+    if not 1 <= len(ladder) <= 8:
+        raise ParamError("ladder", f"give 1 to 8 clearances (got {len(ladder)})")
+    bad = [v for v in ladder if not (math.isfinite(v) and lo <= v <= hi)]
+    if bad:
+        raise ParamError("ladder", f"{bad[0]:g} mm is outside {lo:g} to {hi:g} mm")
+    if len(set(ladder)) != len(ladder):
+        raise ParamError("ladder", "the clearances must differ")
+    return tuple(sorted(float(v) for v in ladder))
 
 
 def file_name(coupon: Coupon) -> str:
@@ -94,8 +113,8 @@ def line_area_at() -> float:
 
 def calibration_set(design: Design, name: str, ladder: tuple[float, ...] = DEFAULT_LADDER
                     ) -> tuple[tuple[Coupon, ...], dict[str, Any]]:
-    """The coupons and their ``coupons.json`` object."""
-    coupons = coupon_set(design, ladder)
+    """The coupons and their ``coupons.json`` object; ParamError naming ``ladder`` for a bad ladder."""
+    coupons = coupon_set(design, check_ladder(tuple(ladder)))
     predictions = {c.name: predict_ring(design, c.values[0]) for c in coupons if c.kind == Kind.TOOTH_RING}
     return coupons, records(design, name, coupons, predictions)
 

@@ -37,10 +37,10 @@ def _ladder(text: str | None) -> tuple[float, ...] | None:
 def run(args: argparse.Namespace) -> int:
     import trimesh
 
-    from ..calibration import calibration_set, file_name, outlines_of
+    from ..calibration import calibration_set, check_ladder, file_name, outlines_of
     from ..emit.card import card_png
     from ..files import write_atomic
-    from ..parts.coupons import DEFAULT_LADDER, check_ladder
+    from ..parts.coupons import DEFAULT_LADDER
 
     ladder = check_ladder(_ladder(args.ladder) or DEFAULT_LADDER)  # before the design: nothing written on error
     design, name = part_design(args)

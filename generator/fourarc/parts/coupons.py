@@ -23,7 +23,7 @@ from shapely.geometry import Polygon
 from ..geometry import outlines
 from ..geometry.design import Design
 from ..params.bearings import Bearing
-from ..params.schema import BY_NAME, Inputs, ParamError
+from ..params.schema import BY_NAME, Inputs
 from . import csg, labels, measure
 from .drive import Layout, flex_spline, layout, wave_generator
 from .mesh import stack_mesh
@@ -31,7 +31,6 @@ from .printing import DENSITY, SETTINGS, Estimate, part_material, print_estimate
 
 #: The tooth rings' default clearances, mm (flank and tip clearance both).
 DEFAULT_LADDER = (-0.05, 0.0, 0.05, 0.10, 0.15, 0.20)
-LADDER_RANGE = (-0.2, 0.5)  # mm: a ring outside this would not tell a printer's fit apart
 RING_HEIGHT = 1.2           # mm: 6 layers of 0.2; the band's teeth engage over it
 RING_WALL = 1.4             # mm of rim beyond the ring's deepest tooth space (3 lines)
 BAND_HEIGHT = 4.0           # mm: the short flex band (no cup)
@@ -81,19 +80,6 @@ def with_values(design: Design, **values: float) -> Design:
 def at_clearance(design: Design, clearance: float) -> Design:
     """The design with flank and tip clearance both ``clearance`` (mm, may be negative)."""
     return with_values(design, flank_clearance=float(clearance), tip_clearance=float(clearance))
-
-
-def check_ladder(ladder: tuple[float, ...]) -> tuple[float, ...]:
-    """The ladder sorted, or ParamError naming ``ladder``: 1-8 distinct values in LADDER_RANGE (mm)."""
-    lo, hi = LADDER_RANGE
-    if not 1 <= len(ladder) <= 8:
-        raise ParamError("ladder", f"give 1 to 8 clearances (got {len(ladder)})")
-    bad = [v for v in ladder if not (math.isfinite(v) and lo <= v <= hi)]
-    if bad:
-        raise ParamError("ladder", f"{bad[0]:g} mm is outside {lo:g} to {hi:g} mm")
-    if len(set(ladder)) != len(ladder):
-        raise ParamError("ladder", "the clearances must differ")
-    return tuple(sorted(float(v) for v in ladder))
 
 
 def _part(name: str, title: str, region: Polygon, height: float, color: str) -> csg.Part:
@@ -237,8 +223,8 @@ def fit_plates(design: Design, lay: Layout) -> list[Coupon]:
 
 
 def coupon_set(design: Design, ladder: tuple[float, ...] = DEFAULT_LADDER) -> tuple[Coupon, ...]:
-    """Every coupon of a design: the tooth rings at ``ladder`` (mm), the band, the cam, the fit plates."""
-    ladder = check_ladder(tuple(ladder))
+    """Every coupon of a design: the tooth rings at ``ladder`` (mm, sorted, checked by
+    :func:`fourarc.calibration.check_ladder`), the band, the cam, the fit plates."""
     lay = layout(design)
     rings = [tooth_ring(design, v, i) for i, v in enumerate(ladder)]
     return tuple(rings + [flex_band(design, lay), cam(design, lay)] + fit_plates(design, lay))
