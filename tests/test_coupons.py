@@ -67,12 +67,6 @@ def test_default_set_is_watertight_and_matches_coupons_json(default_set):
     assert rings[0]["rigid_interference_um"] > 40.0 and rings[-1]["rigid_interference_um"] == 0.0
 
 
-def test_json_flag_prints_the_same_object(tmp_path, capsys):
-    assert main(["coupons", "--out", str(tmp_path / "a"), "--ladder", "0.1", "--json"]) == 0
-    printed = json.loads(capsys.readouterr().out)
-    assert printed == json.loads((tmp_path / "a" / "coupons.json").read_text())
-
-
 def _bore_polygon(region) -> shapely.Polygon:
     """The toothed bore (the hole round the axis) of a ring's or circular spline's section."""
     polys = shapely.get_parts(region)
@@ -188,10 +182,12 @@ def test_bad_input_exits_2_naming_the_parameter_and_writes_nothing(tmp_path, cap
     assert not out.exists()
 
 
-def test_the_printer_profile_sets_the_fits_and_the_name(tmp_path, capsys):
+def test_the_printer_profile_sets_the_fits_and_the_name_and_json_prints_coupons_json(tmp_path, capsys):
     profile = tmp_path / "printer.toml"
     profile.write_text("tap_hole = 2.7\ncam_fit = 0.05\nshaft_fit = 0.15\n")
-    data = run_coupons(tmp_path / "p", "--printer", str(profile), "--ladder", "0.1")
+    capsys.readouterr()
+    data = run_coupons(tmp_path / "p", "--printer", str(profile), "--ladder", "0.1", "--json")
+    assert json.loads(capsys.readouterr().out) == data  # --json prints the file's object
     by_name = {r["name"]: r for r in data["coupons"]}
     assert by_name["fit_tap_hole"]["value"][2] == 2.7  # the ladder's centre is the profile's value
     assert by_name["fit_shaft"]["value"][2] == 0.15
@@ -215,13 +211,17 @@ def test_every_example_writes_a_watertight_set(tmp_path, example):
 
 
 
-NATIVE_CASES = [({"tooth": "involute"}, 0.05)] + ([({}, -0.05)] if os.environ.get("FOURARC_SLOW") else [])
+#: (overrides, clearance mm, volume tolerance, section tolerance as a share of its area, largest gap mm).
+#: A closed-form ring agrees to rounding (measured 3e-7, 1.1e-5); the native conjugate bore is its own
+#: sweep, 1.6 um from Python's (measured: 1.5e-5 in volume, 2.4e-4 of the section).
+NATIVE_CASES = [({"tooth": "involute"}, 0.05, 1e-5, 1e-4, 1e-3)] + (
+    [({}, -0.05, 1e-4, 5e-4, 2.5e-3)] if os.environ.get("FOURARC_SLOW") else [])
 
 
-@pytest.mark.parametrize("values, clearance", NATIVE_CASES, ids=lambda v: str(v))
-def test_the_native_ring_coupon_is_the_python_one(tmp_path, values, clearance):
-    """scad/fourarc.scad fourarc_coupon_ring() against parts/coupons.py at one ladder value: volume to
-    1e-5, and sections through the ring and through its notches to 1e-4 of their area."""
+@pytest.mark.parametrize("values, clearance, vol_tol, area_tol, gap", NATIVE_CASES, ids=lambda v: str(v))
+def test_the_native_ring_coupon_is_the_python_one(tmp_path, values, clearance, vol_tol, area_tol, gap):
+    """scad/fourarc.scad fourarc_coupon_ring() against parts/coupons.py at one ladder value: volume, and
+    sections through the ring and through its notches (symmetric difference, Hausdorff distance)."""
     from native_driver import LIBRARY, lit, run
 
     index = 2
@@ -235,7 +235,8 @@ def test_the_native_ring_coupon_is_the_python_one(tmp_path, values, clearance):
     ring = cp.tooth_ring(Design(resolve(None, values)), clearance, index).part.body
     python = trimesh.Trimesh(ring.vertices, ring.faces)
     assert native.is_watertight
-    assert native.volume == pytest.approx(python.volume, rel=1e-5)
+    assert native.volume == pytest.approx(python.volume, rel=vol_tol)
     for z in (0.3, cp.RING_HEIGHT - 0.5 * labels.NOTCH_DEPTH):
         a, b = slice_polygons(native, z)[0], slice_polygons(python, z)[0]
-        assert a.symmetric_difference(b).area < 1e-4 * b.area, z
+        assert a.symmetric_difference(b).area < area_tol * b.area, z
+        assert a.hausdorff_distance(b) < gap, z
