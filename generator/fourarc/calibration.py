@@ -76,7 +76,7 @@ def records(design: Design, name: str, coupons: tuple[Coupon, ...],
         minutes += 60.0 * estimate.hours
         body = c.part.body
         row: dict[str, Any] = {
-            "name": c.name, "kind": c.kind, "parameter": c.parameter,
+            "name": c.name, "kind": c.kind.value, "parameter": c.parameter,
             "value": c.values[0] if len(c.values) == 1 else list(c.values),
             "file": file_name(c), "notches": c.notches[0] if len(c.notches) == 1 else list(c.notches),
             "volume_mm3": round(mesh_volume(body.vertices, body.faces), 2),

@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 import shapely
@@ -48,8 +49,8 @@ NOTCH_REACH = 0.6           # mm: notches reach this far in from the outer edge
 LAYER_HEIGHT = 0.2
 
 
-class Kind:
-    """Closed set of coupon kinds (coupons.json's ``kind``)."""
+class Kind(StrEnum):
+    """Closed set of coupon kinds (coupons.json's ``kind`` is the value)."""
 
     TOOTH_RING = "tooth_ring"
     FLEX_BAND = "flex_band"
@@ -64,7 +65,7 @@ class Coupon:
     ``notches`` the notch count of each value (ladder position + 1; 0: unlabelled)."""
 
     name: str
-    kind: str
+    kind: Kind
     parameter: str
     values: tuple[float, ...]
     notches: tuple[int, ...]
