@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+import dataclasses
 import math
 
 import numpy as np
@@ -17,7 +18,7 @@ from .geometry.design import Design
 from .parts.coupons import DEFAULT_LADDER, LAYER_HEIGHT, Coupon, Kind, at_clearance, coupon_estimate, coupon_set
 from .parts.mesh import mesh_volume
 from .params.schema import ParamError
-from .parts.printing import MACHINE, RATES, line_area
+from .parts.printing import MACHINE, RATES, SETTINGS, line_area
 
 #: The tooth rings' clearances must lie in this range, mm (the native fourarc_coupon_design() asserts the same).
 LADDER_RANGE = (-0.2, 0.5)
@@ -87,7 +88,7 @@ def records(design: Design, name: str, coupons: tuple[Coupon, ...],
             row["predicted_backlash_min_arcmin"] = round(pr.backlash_min_arcmin, 3)
             row["rigid_interference_um"] = round(1000.0 * pr.interference_mm, 2)
         rows.append(row)
-    line = (RATES.wall_speed, line_area_at())
+    speed, area = RATES.wall_speed, wall_line_area()
     return {
         "design": name,
         "ladder_mm": [c.values[0] for c in coupons if c.kind == Kind.TOOTH_RING],
@@ -96,18 +97,14 @@ def records(design: Design, name: str, coupons: tuple[Coupon, ...],
         "notch_code": "a coupon at ladder position i (1 = smallest value) carries i notches; "
                       "a plate's hole i has i notches on the edge beside it",
         "print_estimate": {"minutes": round(minutes, 1), "layer_height_mm": LAYER_HEIGHT,
-                           "flow": f"walls at {line[0]:g} mm/s x {line[1]:.4f} mm^2 = {line[0] * line[1]:.2f} mm^3/s "
+                           "flow": f"walls at {speed:g} mm/s x {area:.4f} mm^2 = {speed * area:.2f} mm^3/s "
                                    f"(fitted rates of parts/printing.py), capped at {MACHINE.max_flow:g} mm^3/s"},
         "coupons": rows,
     }
 
 
-def line_area_at() -> float:
+def wall_line_area() -> float:
     """A wall line's cross-section (mm^2) at the coupons' layer height and the rings' 0.45 mm width."""
-    import dataclasses
-
-    from .parts.printing import SETTINGS
-
     return line_area(dataclasses.replace(SETTINGS["circular_spline"], layer_height=LAYER_HEIGHT))
 
 
