@@ -95,8 +95,18 @@ output_bolts = 6; // [0:1:24]
 output_bolt_circle = -1; // [-1:0.5:800]
 // output bolt hole diameter (M3 clearance) [mm]
 output_bolt_hole = 3.4; // [1:0.1:12]
-// wave-generator bearing: a printed sliding cam, or a 618xx ball bearing deformed onto the cam
-bearing = "printed"; // [printed, 61804, 61805, 61806, 61807, 61808, 61809, 61810, 61811, 61812, 61813, 61814, 61815, 61816, 61818, 61820]
+// wave-generator bearing: a printed sliding cam, a 618xx ball bearing deformed onto the cam, or loose balls in a printed cage (ball_count, ball_size)
+bearing = "printed"; // [printed, 61804, 61805, 61806, 61807, 61808, 61809, 61810, 61811, 61812, 61813, 61814, 61815, 61816, 61818, 61820, balls]
+// balls of the rolling wave generator (bearing = balls)
+ball_count = 12; // [3:1:200]
+// balls of the rolling wave generator (bb6: 6 mm airsoft BBs; params/bearings.py)
+ball_size = "5mm"; // [3mm, 4mm, 5mm, 6mm, bb6]
+
+/* [Print] */
+// diametral clearance of the balls between the cam groove and the flex bore (0: perimeter-matched; each 0.01 mm costs about 0.005 mm of long-axis reach) [mm]
+ball_fit = 0; // [-0.1:0.01:0.5]
+
+/* [Parts] */
 // motor shaft bore of the wave generator
 shaft = "d_flat"; // [d_flat, round, keyed]
 // motor shaft diameter (NEMA 17: 5 mm) [mm]
@@ -195,6 +205,9 @@ design = fourarc_design([
     ["output_bolt_circle", output_bolt_circle],
     ["output_bolt_hole", output_bolt_hole],
     ["bearing", bearing],
+    ["ball_count", ball_count],
+    ["ball_size", ball_size],
+    ["ball_fit", ball_fit],
     ["shaft", shaft],
     ["shaft_diameter", shaft_diameter],
     ["shaft_flat", shaft_flat],

@@ -85,7 +85,8 @@ class Design:
     def assembled(self) -> fits_mod.AssembledLine:
         """The flex spline's neutral line on its wave generator, from the fits (:mod:`fourarc.geometry.fits`)."""
         p = self.params
-        fits = fits_mod.wave_generator_fits(self.wave_cam, p.df, p.wall, p.bearing, p.cam_fit)
+        fit = 0.5 * p.ball_fit if p.bearing == "balls" else p.cam_fit  # radial play on the wave generator
+        fits = fits_mod.wave_generator_fits(self.wave_cam, p.df, p.wall, p.bearing, fit)
         return fits_mod.assembled_line(self.wave_cam, fits)
 
     # -- teeth ----------------------------------------------------------------
@@ -289,7 +290,7 @@ class Design:
                        f"axis (tip_clearance {p.tip_clearance:g} mm): raise tip_clearance or lower the preload")
         line = self.assembled
         if abs(line.long_axis_error) > ASSEMBLED_TOLERANCE:
-            fit = "cam_fit" if p.bearing == "printed" else "df"
+            fit = {"printed": "cam_fit", "balls": "ball_fit"}.get(p.bearing, "df")
             out.append(f"{fit}: the assembled flex spline reaches {line.long_axis_error:+.3f} mm from the design "
                        f"long-axis radius (delta {line.delta:.3f} instead of {self.delta:.3f} mm)")
         if line.ring.hoop_strain > 0.25 * r["strain_limit"]:

@@ -122,6 +122,8 @@ def wave_generator_fits(cam: FourArcCam, df: float, wall: float, bearing: str, c
     """
     if bearing == "printed":
         return (Fit("flex bore on the printed cam", "cam_fit", cam_fit),)
+    if bearing == "balls":  # cam_fit carries ball_fit / 2 here (geometry/balls.py): the balls' radial play
+        return (Fit("flex bore on the balls", "ball_fit", cam_fit),)
     b = BEARINGS_618[bearing]
     cam_perimeter = cam.offset(-(0.5 * wall + 0.5 * (b.od - b.bore))).perimeter
     return (Fit(f"{b.name} inner ring on the cam", "df", (math.pi * b.bore - cam_perimeter) / (2.0 * math.pi),

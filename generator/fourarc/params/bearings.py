@@ -29,3 +29,30 @@ BEARINGS_618: dict[str, Bearing] = {
         Bearing("61816", 80, 100, 10), Bearing("61818", 90, 115, 13), Bearing("61820", 100, 125, 13),
     )
 }
+
+
+# -- loose balls for the rolling wave generator (``bearing = "balls"``) ---------------------------
+@dataclass(frozen=True)
+class Ball:
+    """A loose ball: nominal diameter (mm), Young's modulus (MPa) and Poisson's ratio, for Hertz contact."""
+
+    name: str
+    diameter: float
+    E_MPa: float
+    poisson: float
+    what: str
+
+
+#: The ``ball_size`` choices. Steel: chrome-steel (100Cr6) balls of ISO 3290-1 nominal diameters,
+#: E = 210 GPa, nu = 0.3 (ISO 3290-1:2014 sizes; steel handbook moduli). bb6: 6 mm airsoft BBs, sold as
+#: 5.95 mm (the output race's ``ball_diameter`` default), taken as ABS/PLA-class plastic E = 2.3 GPa, nu = 0.35.
+BALLS: dict[str, Ball] = {
+    b.name: b
+    for b in (
+        Ball("3mm", 3.0, 210000.0, 0.3, "3 mm steel balls (ISO 3290-1)"),
+        Ball("4mm", 4.0, 210000.0, 0.3, "4 mm steel balls (ISO 3290-1)"),
+        Ball("5mm", 5.0, 210000.0, 0.3, "5 mm steel balls (ISO 3290-1)"),
+        Ball("6mm", 6.0, 210000.0, 0.3, "6 mm steel balls (ISO 3290-1)"),
+        Ball("bb6", 5.95, 2300.0, 0.35, "6 mm airsoft BBs (5.95 mm, plastic)"),
+    )
+}

@@ -70,7 +70,7 @@ def parse_sets(items: Iterable[str]) -> dict[str, Any]:
 #: under the schema's names. Anything about the drive itself belongs in the design file.
 PRINTER_PARAMS: frozenset[str] = frozenset({
     "clearance", "flank_clearance", "tip_clearance", "cam_fit", "tip_radius", "root_fillet",
-    "shaft_fit", "bearing_fit", "race_clearance", "tap_hole", "output_bolt_hole", "housing_bolt_hole",
+    "shaft_fit", "bearing_fit", "race_clearance", "ball_fit", "tap_hole", "output_bolt_hole", "housing_bolt_hole",
     "mount_bolt_hole", "nema_hole", "pilot_diameter", "layer_height", "bed_size",
 })
 

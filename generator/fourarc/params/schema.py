@@ -15,7 +15,7 @@ from enum import StrEnum
 from types import MappingProxyType
 from typing import Any
 
-from .bearings import BEARINGS_618
+from .bearings import BALLS, BEARINGS_618
 
 
 class ParamError(ValueError):
@@ -187,8 +187,17 @@ PARAMS: tuple[Param, ...] = (
     Param("output_bolt_hole", "float", 3.4, "output bolt hole diameter (M3 clearance)", "Parts",
           unit="mm", min=1.0, max=12.0, step=0.1),
     Param("bearing", "choice", "printed",
-          "wave-generator bearing: a printed sliding cam, or a 618xx ball bearing deformed onto the cam",
-          "Parts", choices=("printed", *BEARINGS_618)),
+          "wave-generator bearing: a printed sliding cam, a 618xx ball bearing deformed onto the cam, or loose balls "
+          "in a printed cage (ball_count, ball_size)",
+          "Parts", choices=("printed", *BEARINGS_618, "balls")),
+    # -- the rolling wave generator (issue 14): loose balls in a printed cage on the four-arc cam --
+    Param("ball_count", "int", 12, "balls of the rolling wave generator (bearing = balls)", "Parts",
+          min=3, max=200, step=1),
+    Param("ball_size", "choice", "5mm", "balls of the rolling wave generator (bb6: 6 mm airsoft BBs; "
+          "params/bearings.py)", "Parts", choices=tuple(BALLS)),
+    Param("ball_fit", "float", 0.0, "diametral clearance of the balls between the cam groove and the flex bore "
+          "(0: perimeter-matched; each 0.01 mm costs about 0.005 mm of long-axis reach)", "Print", unit="mm",
+          min=-0.1, max=0.5, step=0.01),
     Param("shaft", "choice", "d_flat", "motor shaft bore of the wave generator", "Parts",
           enum=Shaft),
     Param("shaft_diameter", "float", 5.0, "motor shaft diameter (NEMA 17: 5 mm)", "Parts",
