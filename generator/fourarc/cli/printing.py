@@ -22,7 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..files import write_files
     from ..geometry.design import Design
-    from ..parts.drive import PART_NAMES
+    from ..parts.drive import part_names
     from ..parts.printing import machine_for, object_settings, part_material, profile, profile_ini
     from ..render import RenderError, embed_slicer_settings, export, openscad_command
 
@@ -32,6 +32,7 @@ def run(args: argparse.Namespace) -> int:
     except RenderError as err:
         raise EnvironmentFault(str(err)) from None
     name, files = prepare_design(args)
+    PART_NAMES = part_names(Design(inputs_from(args)[0]).params)  # noqa: N806 - with the ball cage when bearing = balls
     # beside each mesh its PrusaSlicer profile (the README's printing table, as data)
     meshes = frozenset(f"{part}.{ext}" for part in PART_NAMES for ext in (args.format, "ini"))
     scad_dir, out_dir = root / "scad" / name, root / args.format / name

@@ -29,7 +29,7 @@ from ..geometry import fits, outlines
 from ..geometry.design import Design
 from ..params.schema import ParamError, Shaft
 from ..params.fields import Params
-from . import csg, limits
+from . import balls, csg, limits
 from ..params.bearings import BEARINGS_618
 from . import measure
 from .mesh import radial_hole_mesh, ring_with_angles, stack_mesh, subtract
@@ -39,6 +39,11 @@ from .output import OutputStack, end_cover, housing, output_flange, output_stack
 NEMA17_BOLT_SQUARE = 31.0
 PART_NAMES = ("wave_generator", "flex_spline", "circular_spline", "motor_mount", "housing",
               "output_flange", "end_cover")
+
+
+def part_names(p: Params) -> tuple[str, ...]:
+    """The parts a design prints: :data:`PART_NAMES`, and the ball cage of a rolling wave generator."""
+    return PART_NAMES + (("ball_cage",) if p.bearing == "balls" else ())
 CAM_SEGMENTS = 360
 #: The flex band's underside leans at most this from vertical, degrees (slicers print 45 unsupported).
 CHAMFER_DEG = 40.0
@@ -146,6 +151,9 @@ def _cam_offset(design: Design) -> tuple[float, float]:
     wall = p.wall
     if p.bearing == "printed":  # perimeter-matched at cam_fit = 0 (geometry/fits.py)
         return -(0.5 * wall + p.cam_fit), 0.0
+    if p.bearing == "balls":  # the groove bottom; the ball set is checked first (parts/balls.py)
+        balls.check(design)
+        return balls.race_of(design).groove_offset, balls.cage_of(design).height
     b = BEARINGS_618[p.bearing]
     t = -(0.5 * wall + 0.5 * (b.od - b.bore))
     perimeter = design.cam.offset(t).perimeter
@@ -233,19 +241,23 @@ def wave_generator(design: Design, lay: Layout) -> csg.Part:
     outline = csg.Points("cam_outline", nominal, "four-arc line offset to the cam's nominal surface (mm)")
     section = measure.shape2d(csg.Difference(csg.Offset(fit, csg.Polygon(outline), sign=-1.0), (shaft,)), p.fn)
     sections = [(0.0, p.band_width, section)]
+    if p.bearing == "balls":  # the grooved cam of the rolling wave generator
+        sections = balls.cam_sections(design, measure.shaft_bore(shaft, p.fn), CAM_SEGMENTS)
     hub_d, hub_h = hub_size(p)
     cuts: tuple[csg.RadialHole, ...] = ()
     if hub_h > 0:
         hub = measure.shape2d(csg.Difference(csg.Circle(hub_d), (shaft,)), p.fn)
         sections.append((p.band_width, p.band_width + hub_h, hub))
         cuts = (csg.RadialHole(p.set_screw, p.band_width + 0.5 * hub_h, 0.5 * hub_d + 1.0),)
-    layers = tuple(csg.Prism(z0, z1, np.asarray(s.exterior.coords)[:-1],
-                             tuple(np.asarray(r.coords)[:-1] for r in s.interiors)) for z0, z1, s in sections)
+    layers = tuple(csg.Prism(q[0], q[1], np.asarray(q[2].exterior.coords)[:-1],
+                             tuple(np.asarray(r.coords)[:-1] for r in q[2].interiors),
+                             np.asarray(q[3].exterior.coords)[:-1] if len(q) == 4 else None) for q in sections)
     vertices, faces = stack_mesh(sections)
     for cut in cuts:
         hole = radial_hole_mesh(cut.d, cut.z, cut.length, measure.SET_SCREW_SEGMENTS)
         vertices, faces = subtract((vertices, faces), hole)
-    bearing = f"bearing {p.bearing}" if p.bearing != "printed" else "printed sliding cam"
+    bearing = {"printed": "printed sliding cam", "balls": f"grooved cam for {p.ball_count} x {p.ball_size} balls"
+               }.get(p.bearing, f"bearing {p.bearing}")
     return csg.Part("wave_generator", f"wave generator ({bearing})",
                     csg.Mesh("wave_generator", vertices, faces, layers, cuts),
                     notes=("One polyhedron: its shaft bore, set-screw hole and cam fit are baked; change them "
@@ -427,7 +439,8 @@ def build_parts(design: Design) -> tuple[Layout, tuple[csg.Part, ...]]:
     """Every printable part of a design, in :data:`PART_NAMES` order."""
     lay = layout(design)
     parts = tuple(make(design, lay) for make in (wave_generator, flex_spline, circular_spline, motor_mount))
-    return lay, parts + tuple(make(design, lay, lay.output) for make in (housing, output_flange, end_cover))
+    parts += tuple(make(design, lay, lay.output) for make in (housing, output_flange, end_cover))
+    return lay, parts + ((balls.ball_cage(design, lay),) if design.params.bearing == "balls" else ())
 
 
 def placements(design: Design, lay: Layout) -> dict[str, tuple[tuple[float, float, float], bool]]:
@@ -442,4 +455,5 @@ def placements(design: Design, lay: Layout) -> dict[str, tuple[tuple[float, floa
         "housing": ((0.0, 0.0, out.z_top), True),
         "output_flange": ((0.0, 0.0, out.z_diaphragm), False),
         "end_cover": ((0.0, 0.0, out.z_cover_top), True),  # both covers print upside down
+        **({"ball_cage": ((0.0, 0.0, lay.band_z + balls.cage_z(design)), False)} if p.bearing == "balls" else {}),
     }

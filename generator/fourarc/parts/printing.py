@@ -89,6 +89,8 @@ SETTINGS: Mapping[str, PrintSettings] = MappingProxyType({
                                    "takes the output torque at its bolts: 4 walls"),
     "end_cover": PrintSettings(0.3, 0.2, 3, 4, 3, 0.15, "gyroid", 0.45,
                                "holds the output bearing under its clamp face: prints that face down"),
+    "ball_cage": PrintSettings(0.15, 0.2, 2, 4, 4, 1.00, "rectilinear", 0.45,
+                               "a thin ring that bends onto the ball path: solid walls, fine layers for the windows' roofs"),
 })
 
 
