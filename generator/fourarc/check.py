@@ -91,6 +91,48 @@ def _balls(race, extra: float = 0.0) -> m3d.Manifold:
     return m3d.Manifold.batch_boolean(balls, m3d.OpType.Add)
 
 
+def wave_balls(design: Design, lay: drive.Layout, extra: float = 0.0) -> m3d.Manifold:
+    """The rolling wave generator's balls in the assembly: on the ball-centre path at the printed
+    (round) cage's window angles, at the groove's height."""
+    from .geometry.cam import polar_radius
+    from .parts import balls
+
+    race = balls.race_of(design)
+    angles = 2.0 * math.pi * (np.arange(race.count) + 0.5) / race.count
+    z = lay.band_z + balls.groove_z(design)
+    spheres = [m3d.Manifold.sphere(0.5 * race.ball_d + extra, 48).translate([r * math.cos(a), r * math.sin(a), z])
+               for r, a in zip(polar_radius(race.centre_path, angles), angles)]
+    return m3d.Manifold.batch_boolean(spheres, m3d.OpType.Add)
+
+
+def _ball_checks(design: Design, lay: drive.Layout, cage: m3d.Manifold, solids: Mapping[str, m3d.Manifold],
+                 collisions: list, contacts: list) -> list[str]:
+    """Balls and cage hit nothing; each ball touches the cam's groove (the ball-race contact) and sits
+    in its window. Intended: the round cage over the cam's lips and the balls in the round flex bore
+    (both bend onto the four-arc when assembled, as the flex does on the cam)."""
+    problems = []
+    balls = wave_balls(design, lay)
+    others = {n: s for n, s in solids.items() if n != "wave_generator"}
+    for name, solid in (("ball_cage", cage), ("wave_balls", balls)):
+        for other, v in _overlaps(solid, {k: x for k, x in others.items()
+                                          if not (name == "wave_balls" and k == "flex_spline")}).items():
+            collisions.append((name, other, v))
+            problems.append(f"{name} and {other} overlap by {v:.3f} mm^3")
+    v = (balls ^ cage).volume()
+    if v > COLLISION_MM3:
+        collisions.append(("wave_balls", "ball_cage", v))
+        problems.append(f"the balls and their cage overlap by {v:.3f} mm^3 (the windows pinch them)")
+    v = (balls ^ solids["wave_generator"]).volume()
+    if v > COLLISION_MM3:
+        collisions.append(("wave_balls", "wave_generator", v))
+        problems.append(f"the balls enter the cam's groove by {v:.3f} mm^3")
+    touching = (wave_balls(design, lay, extra=0.02) ^ solids["wave_generator"]).volume() > COLLISION_MM3
+    contacts.append(("wave_generator", "wave_balls", touching))
+    if not touching:
+        problems.append("the balls do not run in the cam's groove")
+    return problems
+
+
 def _bought_solids(out) -> tuple[dict[str, m3d.Manifold], tuple[tuple[str, str], ...]]:
     """The output bearing's rings (or the race's balls), and which of them should sit on what."""
     if out.race:
@@ -212,6 +254,9 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
         for what, v in row["passes_through"].items():
             problems.append(f"assembly step {row['step']}: {what} on the way in ({v:.1f} mm^3)")
 
+    if p.bearing == "balls":  # the rolling wave generator: balls, cage and cam (kept out of the sequence check)
+        problems += _ball_checks(design, lay, place(manifold(*meshes["ball_cage"]), where["ball_cage"]), solids,
+                                 collisions, contacts)
     line = design.assembled
     slack = 2.0 * math.pi * line.slack  # perimeter the flex bore has to spare on the wave generator
     if abs(line.long_axis_error) > ASSEMBLED_TOLERANCE:

@@ -24,7 +24,7 @@ def run(args: argparse.Namespace) -> int:
     from ..build import generate_files
     from ..check import fit_check
     from ..files import write_files
-    from ..parts.drive import PART_NAMES
+    from ..parts.drive import part_names
     from ..render import RenderError, export
 
     design, name = part_design(args)
@@ -33,7 +33,7 @@ def run(args: argparse.Namespace) -> int:
     with tempfile.TemporaryDirectory(prefix="fourarc-check-") as tmp:
         folder = Path(tmp)
         write_files(folder, files)
-        for part in PART_NAMES:
+        for part in part_names(design.params):
             try:
                 stl = export(folder / f"{part}.scad", folder / f"{part}.stl").path
             except RenderError as err:

@@ -11,7 +11,7 @@ from ..geometry.design import Design
 from ..params.schema import ParamError
 from . import drive, measure, printing
 from .limits import HEAD_SEAT_MAX_MM, M3_HEAD, MIN_HEAD_BEARING  # noqa: F401 - their home; check.py reads them here
-from ..params.bearings import BEARINGS_618
+from ..params.bearings import BALLS, BEARINGS_618
 from .output import MIN_ENGAGEMENT, THREAD_DEPTH, cover_thread_depth
 
 DENSITY = printing.DENSITY  # g/cm^3; its home is the print settings' table
@@ -133,7 +133,11 @@ def bill_of_materials(design: Design) -> Bom:
     else:
         bought = [Bought(f"{out.race.ball:g} mm balls (6 mm airsoft BBs)", out.race.count,
                          f"printed output race on a {out.race.pitch_d:.1f} mm pitch circle; grease them")]
-    if p.bearing != "printed":
+    if p.bearing == "balls":
+        ball = BALLS[p.ball_size]
+        bought.append(Bought(f"{ball.diameter:g} mm balls ({ball.what})", p.ball_count,
+                             "rolling wave generator: in the printed ball cage, on the cam's groove; grease them"))
+    if p.bearing in BEARINGS_618:
         b = BEARINGS_618[p.bearing]
         bought.append(Bought(f"ball bearing {b.name} ({b.bore:g}x{b.od:g}x{b.width:g} mm)", 1,
                              "wave-generator bearing, deformed onto the cam"))
