@@ -50,6 +50,11 @@ def run(args: argparse.Namespace) -> int:
             obj["warnings"].append(f"rate: {err}")
         obj["results"]["rated_torque_Nm"] = rating["rated_torque_Nm"]
         obj["results"]["limited_by"] = rating["limited_by"]
+        if "ball_load_N" in rating.get("wave_generator", {}):  # the rolling wave generator (rating/balls.py)
+            from ..rating.balls import warnings as ball_warnings
+
+            obj["results"]["wave_generator_balls"] = rating["wave_generator"]
+            obj["warnings"].extend(ball_warnings(rating["wave_generator"]))
         obj["sources"] = value_sources(args)  # default / design file / printer / command line
         sys.stdout.write(to_json(obj))
     else:

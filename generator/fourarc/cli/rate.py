@@ -81,6 +81,14 @@ def _text(name: str, design, obj: dict) -> str:  # noqa: ANN001
         rows.append(f"  {'cam at ' + format(wg['input_rpm'], '.0f') + ' rpm':<24}{wg['radial_load_per_lobe_N']:.1f} N a lobe, "
                     f"PV {wg['pv_MPa_m_per_s']:.3f} MPa m/s ({wg['pv_ratio']:.2f} x the assumed "
                     f"{wg['pv_limit_MPa_m_per_s']:g}; reached at {wg['input_rpm_at_pv_limit']} rpm)")
+    elif "ball_load_N" in wg:  # the rolling wave generator (rating/balls.py)
+        from ..rating.balls import warnings as ball_warnings
+
+        rows.append(f"  {'balls':<24}{wg['radial_load_per_lobe_N']:.1f} N a lobe, {wg['ball_load_N']:.1f} N on the most "
+                    f"loaded of {wg['balls']}; Hertz {wg['cam_groove_pressure_MPa']:.0f} MPa on the cam groove, "
+                    f"{wg['flex_bore_pressure_MPa']:.0f} MPa on the flex bore (limits {wg['cam_limit_MPa']:g} / "
+                    f"{wg['flex_limit_MPa']:g}); cage {wg['cage_turns_per_input_turn']:.4f} turns per input turn")
+        rows += [f"warning: {w}" for w in ball_warnings(wg)]
     else:
         rows.append(f"  {wg['bearing'] + ' bearing':<24}{wg['radial_load_per_lobe_N']:.1f} N a lobe (no L10: {wg['note']})")
     cam = obj.get("cam_contact_at_rated")

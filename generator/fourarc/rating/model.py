@@ -557,6 +557,10 @@ def wave_generator(design: Design, chain: Chain, s: band_mod.LoadState, preload:
     lobe = _lobe(c)
     load = preload + separating_force(chain, s)
     out: dict[str, Any] = {"input_rpm": INPUT_RPM, "radial_load_per_lobe_N": round(load, 3)}
+    if p.bearing == "balls":  # the rolling wave generator: Stribeck's ball load and Hertz stress (rating/balls.py)
+        from .balls import rate_balls
+
+        return {**out, **rate_balls(design, load)}
     if p.bearing != "printed":
         out.update({"bearing": p.bearing, "L10_h": None,
                     "note": "no dynamic load rating C for the 618xx series in params/bearings.py"})
