@@ -105,6 +105,15 @@ def check(design: Design) -> None:
     too big for the cam, or a band too narrow to hold them and their cage."""
     p = design.params
     race = race_of(design)
+    from .drive import hub_size  # drive builds its parts from this module
+
+    hub_d, _ = hub_size(p)
+    inner = race.groove_path.short_radius
+    bore = 0.5 * p.shaft_diameter + p.shaft_fit
+    if inner - bore < 3.0 or 0.5 * hub_d > inner - 1.0:
+        raise ParamError("ball_size", f"{race.ball_d:g} mm balls put the groove bottom at {inner:.1f} mm on the "
+                         f"short axis, leaving under 3 mm of cam round the {2 * bore:.1f} mm bore (or the set-screw "
+                         "hub); use smaller balls or a larger df")
     least = balls_mod.least_count(race)
     if p.ball_count < least:
         raise ParamError("ball_count", f"{p.ball_count} balls leave an arc AB with fewer than two; use at least "
@@ -115,13 +124,6 @@ def check(design: Design) -> None:
         raise ParamError("ball_count", f"{p.ball_count} balls of {race.ball_d:g} mm in {cage.window_width:.2f} mm "
                          f"windows do not fit the {race.centre_path.perimeter:.1f} mm ball path with "
                          f"{CAGE_WEB:g} mm of cage between them (at most {most})")
-    hub_d = design.params.shaft_diameter + 2.0 * 1.5 * p.set_screw if p.set_screw > 0 else 0.0
-    inner = race.groove_path.short_radius
-    bore = 0.5 * p.shaft_diameter + p.shaft_fit
-    if inner - bore < 3.0 or 0.5 * hub_d > inner - 1.0:
-        raise ParamError("ball_size", f"{race.ball_d:g} mm balls put the groove bottom at {inner:.1f} mm on the "
-                         f"short axis, leaving under 3 mm of cam round the {2 * bore:.1f} mm bore (or the set-screw "
-                         "hub); use smaller balls or a larger df")
     if cage.height > p.band_width:
         raise ParamError("band_width", f"{p.band_width:g} mm does not hold the {race.ball_d:g} mm balls' "
                          f"{cage.height:.1f} mm cage under the flex band (needs >= {cage.height:.1f} mm)")
