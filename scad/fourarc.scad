@@ -1695,6 +1695,8 @@ function fourarc_hub_size(d) =
 // Example:
 //   fourarc_wave_generator(fourarc_design());
 module fourarc_wave_generator(d) {
+    balls = fourarc_get(d, "bearing") == "balls";
+    if (balls) fourarc_ball_cam(d);  // the rolling wave generator's grooved cam
     lay = fourarc_layout(d);
     fn = fourarc_get(d, "fn");
     printed = fourarc_get(d, "bearing") == "printed";
@@ -1706,7 +1708,7 @@ module fourarc_wave_generator(d) {
     module bore()
         _fa_shaft_bore(fourarc_get(d, "shaft"), fourarc_get(d, "shaft_diameter"), fourarc_get(d, "shaft_fit"),
                        fourarc_get(d, "shaft_flat"), fourarc_get(d, "key_width"), fn);
-    difference() {
+    if (!balls) difference() {
         union() {
             linear_extrude(height = bw, convexity = 10)
                 difference() {
@@ -1879,6 +1881,9 @@ module fourarc_assembly(d, explode = 0) {
     color("tomato") translate([0, 0, fourarc_get(out, "z_diaphragm") + 5 * explode]) fourarc_output_flange(d);
     color("lightsteelblue")
         translate([0, 0, fourarc_get(out, "z_cover_top") + 6 * explode]) mirror([0, 0, 1]) fourarc_end_cover(d);
+    if (fourarc_get(d, "bearing") == "balls")  // as placements(): the cage's ball centres on the groove's
+        color("khaki") translate([0, 0, bz + 0.5 * fourarc_get(d, "band_width") - fourarc_ball_cage_size(d)[3] + 2 * explode])
+            fourarc_ball_cage(d);
 }
 
 // Module: fourarc_drive()
@@ -1895,7 +1900,7 @@ module fourarc_assembly(d, explode = 0) {
 module fourarc_drive(d, part = "all", explode = 0) {
     assert(search([part], _FA_PARTS)[0] != [],
            str("part: \"", part, "\" is not one of all, wave_generator, flex_spline, circular_spline, motor_mount, ",
-               "housing, output_flange, end_cover, assembly"));
+               "housing, output_flange, end_cover, ball_cage, assembly"));
     // 2021.01's CGAL union of all seven parts (involute default design) did not finish in 15 min (4 min of CPU)
     assert($preview || version()[0] >= 2022 || (part != "all" && part != "assembly"),
            str("part: \"", part, "\" cannot be rendered (F6) in OpenSCAD ", version()[0], ".", version()[1] < 10 ? "0" : "", version()[1],
@@ -1909,6 +1914,7 @@ module fourarc_drive(d, part = "all", explode = 0) {
     else if (part == "housing") fourarc_housing(d);
     else if (part == "output_flange") fourarc_output_flange(d);
     else if (part == "end_cover") fourarc_end_cover(d);
+    else if (part == "ball_cage") fourarc_ball_cage(d);
     else if (part == "assembly") fourarc_assembly(d, explode);
     else {
         gap = fourarc_get(fourarc_layout(d), "housing_d") + 5;
@@ -1919,14 +1925,223 @@ module fourarc_drive(d, part = "all", explode = 0) {
         translate([gap, gap, 0]) fourarc_housing(d);
         translate([2 * gap, gap, 0]) fourarc_output_flange(d);
         translate([0, 2 * gap, 0]) fourarc_end_cover(d);
+        if (fourarc_get(d, "bearing") == "balls") translate([gap, 2 * gap, 0]) fourarc_ball_cage(d);
     }
+}
+
+
+// Section: Ball wave generator
+//   bearing = "balls": ball_count loose balls (ball_size) in a printed cage run in a groove
+//   round the four-arc cam and roll on the flex bore, the outer race.  The same shapes as
+//   generator/fourarc/parts/balls.py (sizes) and geometry/balls.py (paths and ball drift);
+//   tests/test_native_balls.py checks the volumes agree.  Every path is an offset of the
+//   design four-arc: four arcs about the same centres (eqs 5-11).
+
+_FA_BALL_DIAMETERS = [["3mm", 3], ["4mm", 4], ["5mm", 5], ["6mm", 6], ["bb6", 5.95]];  // params/bearings.py BALLS
+_FA_BALL_CONFORMITY = 0.54;     // race radius over ball diameter (parts/balls.py CONFORMITY)
+_FA_BALL_GROOVE_DEPTH = 0.25;   // lip over the groove bottom, in ball diameters
+_FA_BALL_FLANK_DEG = 40;        // groove flanks and window roofs lean at most this from vertical
+_FA_BALL_POCKET_MARGIN = 0.25;  // a ball's play in its window beyond its drift, mm
+_FA_BALL_CAGE_WEB = 1;          // least cage between and above/below the windows, mm
+_FA_BALL_CAGE_THICKNESS = 0.24; // cage ring thickness in ball diameters ...
+_FA_BALL_CAGE_MIN = 0.8;        // ... and at least this, mm
+_FA_BALL_GROOVE_LAYERS = 24;
+
+// Function: fourarc_ball_race()
+// Synopsis: The ball set's radial stack: [ball_d, outer_offset, centre_offset, groove_offset, count], mm.
+// Usage:
+//   race = fourarc_ball_race(design);
+// Description:
+//   Offsets are normal to the design four-arc, outward positive: the flex bore (outer race) at
+//   -(wall/2 + ball_fit/2), the ball centres a ball radius inside it, the groove bottom a ball
+//   diameter inside it.  As geometry/balls.py BallRace.
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   echo(fourarc_ball_race(fourarc_design([["bearing", "balls"]])));  // [5, -0.5, -3, -5.5, 12]
+function fourarc_ball_race(d) =
+    let (ball = _FA_BALL_DIAMETERS[search([fourarc_get(d, "ball_size")], _FA_BALL_DIAMETERS)[0]][1],
+         outer = -(0.5 * fourarc_get(d, "wall") + 0.5 * fourarc_get(d, "ball_fit")))
+    [ball, outer, outer - 0.5 * ball, outer - ball, fourarc_get(d, "ball_count")];
+
+// Function: fourarc_ball_drift()
+// Synopsis: How far a rolling ball drifts from its cage pocket along the path (peak to peak), mm.
+// Usage:
+//   drift = fourarc_ball_drift(design);
+// Description:
+//   A ball's centre moves at half the flex bore's surface speed, (R_s + t_o) / (2 R_s) of the
+//   neutral line's on a segment of radius R_s (R0 on arcs AB, R1 on arcs BC); the cage at one
+//   speed.  The drift D(u) = u - (L / T) tau(u) is piecewise linear, so its extremes are at the
+//   four segment starts.  As geometry/balls.py spacing_variation().
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   echo(fourarc_ball_drift(fourarc_design([["bearing", "balls"]])));
+function fourarc_ball_drift(d) =
+    let (cam = fourarc_wave_cam(d), race = fourarc_ball_race(d), R0 = fourarc_cam_R0(cam), R1 = fourarc_cam_R1(cam),
+         tc = race[2], to = race[1],
+         len = [PI * (R0 + tc) / 2, PI * (R1 + tc) / 2, PI * (R0 + tc) / 2, PI * (R1 + tc) / 2],
+         speed = [for (R = [R0, R1, R0, R1]) 0.5 * (R + to) / R],
+         u = [for (k = [0 : 3]) _fa_sum([for (i = [0 : 1 : k - 1]) len[i]])],
+         tau = [for (k = [0 : 4]) _fa_sum([for (i = [0 : 1 : k - 1]) len[i] / speed[i]])],
+         L = _fa_sum(len), D = [for (k = [0 : 3]) u[k] - L / tau[4] * tau[k]])
+    max(D) - min(D);
+
+// Function: fourarc_ball_cage_size()
+// Synopsis: The cage as printed: [mid_radius, thickness, height, z_ball, window_width, floor, apex, roof_start, count].
+// Usage:
+//   cage = fourarc_ball_cage_size(design);
+// Description:
+//   A round ring on the ball-centre path's perimeter; one window per ball: a floor, upright sides
+//   and a roof leaning _FA_BALL_FLANK_DEG from vertical, the ball's drift plus
+//   _FA_BALL_POCKET_MARGIN wider than the ball each side.  As parts/balls.py cage_of().
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   echo(fourarc_ball_cage_size(fourarc_design([["bearing", "balls"]])));
+function fourarc_ball_cage_size(d) =
+    let (race = fourarc_ball_race(d), ball = race[0], r = 0.5 * ball,
+         half = r + fourarc_ball_drift(d) + _FA_BALL_POCKET_MARGIN, floor = r + _FA_BALL_POCKET_MARGIN,
+         a = _FA_BALL_FLANK_DEG, roof = max(0, (r + _FA_BALL_POCKET_MARGIN - half * cos(a)) / sin(a)),
+         apex = roof + half / tan(a))
+    [0.5 * fourarc_get(d, "df") + race[2], max(_FA_BALL_CAGE_MIN, _FA_BALL_CAGE_THICKNESS * ball),
+     floor + apex + 2 * _FA_BALL_CAGE_WEB, _FA_BALL_CAGE_WEB + floor, 2 * half, floor, apex, roof, race[4]];
+
+// Function: fourarc_ball_groove_offset()
+// Synopsis: The grooved cam's surface offset from the neutral line at height z, mm.
+// Usage:
+//   t = fourarc_ball_groove_offset(design, z);
+// Description:
+//   A circular race of radius _FA_BALL_CONFORMITY d, its bottom at the groove offset and mid-band,
+//   up to _FA_BALL_FLANK_DEG either side of its bottom, then tangent flanks at that angle out to
+//   the lip _FA_BALL_GROOVE_DEPTH d above the bottom.  As geometry/balls.py surface_offset().
+// Arguments:
+//   design = from fourarc_design()
+//   z = height above the cam's lower face, mm
+// Example:
+//   echo(fourarc_ball_groove_offset(fourarc_design([["bearing", "balls"]]), 5));  // -5.5
+function fourarc_ball_groove_offset(d, z) =
+    let (race = fourarc_ball_race(d), ball = race[0], rg = _FA_BALL_CONFORMITY * ball, a = _FA_BALL_FLANK_DEG,
+         dz = abs(z - 0.5 * fourarc_get(d, "band_width")), zt = rg * sin(a), g = race[3],
+         t = dz <= zt ? g + rg - sqrt(max(rg * rg - dz * dz, 0)) : g + rg * (1 - cos(a)) + (dz - zt) * tan(a))
+    min(t, g + _FA_BALL_GROOVE_DEPTH * ball);
+
+// Function&Module: fourarc_ball_cam()
+// Synopsis: The grooved four-arc cam of the rolling wave generator (bore, hub and set screw as the sliding cam's).
+// Usage: As a module
+//   fourarc_ball_cam(design);
+// Usage: As a function
+//   vnf = fourarc_ball_cam(design);  // [points, faces] of the grooved band, before the bore
+// Description:
+//   The function gives the band as one closed polyhedron: the outline at the lips' offset from
+//   z = 0, _FA_BALL_GROOVE_LAYERS + 1 outlines through the race (each sampled on the same
+//   normals, so consecutive rings join by quads), the lips' outline again up to band_width.
+//   The module takes the shaft bore out of it and adds the set-screw hub, as
+//   fourarc_wave_generator() does for the sliding cam.  The refusals of parts/balls.py check()
+//   stop it early.
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   fourarc_ball_cam(fourarc_design([["bearing", "balls"]]));
+function fourarc_ball_cam(d) =
+    let (cam = fourarc_wave_cam(d), race = fourarc_ball_race(d), ball = race[0], bw = fourarc_get(d, "band_width"),
+         R0 = fourarc_cam_R0(cam), R1 = fourarc_cam_R1(cam), a = PI * R0 / 4, b = PI * R1 / 2, L = 4 * a + 2 * b,
+         raw = _fa_sort(concat(_fa_linspace(-a, L - a, _FA_CAM_SEGMENTS, false), [a, a + b, 3 * a + b])),
+         s = [for (i = [0 : len(raw) - 1]) if (i == 0 || raw[i] - raw[i - 1] > 1e-3) raw[i]],
+         rg = _FA_BALL_CONFORMITY * ball, depth = _FA_BALL_GROOVE_DEPTH * ball, fa = _FA_BALL_FLANK_DEG,
+         half = rg * sin(fa) + (depth - rg * (1 - cos(fa))) / tan(fa), zc = 0.5 * bw,
+         zs = concat([0], [for (k = [0 : _FA_BALL_GROOVE_LAYERS]) zc - half + 2 * half * k / _FA_BALL_GROOVE_LAYERS], [bw]),
+         ring = function (t) [for (x = s) fourarc_frame_point(fourarc_cam_frame(cam, x, t))],
+         n = len(s), m = len(zs),
+         rings = [for (k = [0 : m - 1]) ring(k == 0 || k == m - 1 ? race[3] + depth : fourarc_ball_groove_offset(d, zs[k]))],
+         points = [for (k = [0 : m - 1]) each _fa_at(rings[k], zs[k])],
+         walls = [for (k = [0 : m - 2]) each _fa_wall(k * n, (k + 1) * n, n, true)],
+         ccw = concat(walls, [[for (i = [n - 1 : -1 : 0]) i]], [[for (i = [0 : n - 1]) (m - 1) * n + i]]))
+    [points, [for (f = ccw) _fa_reverse(f)]];
+
+module fourarc_ball_cam(d) {
+    _fa_check_balls(d);
+    fn = fourarc_get(d, "fn");
+    bw = fourarc_get(d, "band_width");
+    screw = fourarc_get(d, "set_screw");
+    hub = fourarc_hub_size(d);
+    vnf = fourarc_ball_cam(d);
+    module bore()
+        _fa_shaft_bore(fourarc_get(d, "shaft"), fourarc_get(d, "shaft_diameter"), fourarc_get(d, "shaft_fit"),
+                       fourarc_get(d, "shaft_flat"), fourarc_get(d, "key_width"), fn);
+    difference() {
+        union() {
+            polyhedron(points = vnf[0], faces = vnf[1], convexity = 10);
+            if (hub[1] > 0) translate([0, 0, bw]) linear_extrude(height = hub[1], convexity = 4) circle(d = hub[0], $fn = fn);
+        }
+        translate([0, 0, -1]) linear_extrude(height = bw + hub[1] + 2, convexity = 4) bore();
+        if (screw > 0)
+            translate([0, 0, bw + 0.5 * hub[1]]) rotate([-90, 0, 0])
+                cylinder(d = screw, h = 0.5 * hub[0] + 1, $fn = _FA_SET_SCREW_SEGMENTS);
+    }
+}
+
+// Function&Module: fourarc_ball_cage()
+// Synopsis: The ball cage, printed standing: a round ring with one window per ball.
+// Usage: As a module
+//   fourarc_ball_cage(design);
+// Usage: As a function
+//   window = fourarc_ball_cage(design);  // the window's pentagon [u, z] in its tangent plane, mm
+// Description:
+//   Printed round on the ball-centre path's perimeter, the thin ring bends onto the four-arc
+//   path like the flex spline on its cam.  Windows: a flat floor, upright sides, a roof
+//   leaning _FA_BALL_FLANK_DEG from vertical (no overhang past 45 degrees, no bridge), each
+//   cut straight through the ring at the middle of its 360 / count sector.  The balls hold the
+//   cage axially through the windows' floors and roofs; the groove and the flex bore hold the balls.
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   fourarc_ball_cage(fourarc_design([["bearing", "balls"]]));
+function fourarc_ball_cage(d) =
+    let (c = fourarc_ball_cage_size(d), w = 0.5 * c[4], zb = c[3])
+    [[-w, zb - c[5]], [w, zb - c[5]], [w, zb + c[7]], [0, zb + c[6]], [-w, zb + c[7]]];
+
+module fourarc_ball_cage(d) {
+    _fa_check_balls(d);
+    c = fourarc_ball_cage_size(d);
+    n = c[8];
+    fn = max(fourarc_get(d, "fn"), 4 * n);
+    r_in = c[0] - 0.5 * c[1];
+    r_out = c[0] + 0.5 * c[1];
+    difference() {
+        linear_extrude(height = c[2], convexity = 4) difference() { circle(r = r_out, $fn = fn); circle(r = r_in, $fn = fn); }
+        for (k = [0 : n - 1])
+            rotate([0, 0, 360 * (k + 0.5) / n]) translate([r_in - 1, 0, 0]) rotate([90, 0, 90])
+                linear_extrude(height = c[1] + 2) polygon(fourarc_ball_cage(d));
+    }
+}
+
+// the refusals of parts/balls.py check(), in its order
+module _fa_check_balls(d) {
+    race = fourarc_ball_race(d);
+    cam = fourarc_wave_cam(d);
+    c = fourarc_ball_cage_size(d);
+    inner = fourarc_cam_R1(cam) + race[3] - fourarc_cam_E(cam);
+    bore = 0.5 * fourarc_get(d, "shaft_diameter") + fourarc_get(d, "shaft_fit");
+    R0c = fourarc_cam_R0(cam) + race[2];
+    least = ceil(PI * (fourarc_cam_R0(cam) + fourarc_cam_R1(cam) + 2 * race[2]) / (PI * R0c / 4) - 1e-9);
+    assert(inner - bore >= 3 && 0.5 * fourarc_hub_size(d)[0] <= inner - 1,
+           str("ball_size: ", race[0], " mm balls put the groove bottom at ", _fa_fixed(inner, 1),
+               " mm on the short axis, leaving under 3 mm of cam round the bore (or the set-screw hub)"));
+    assert(race[4] >= least, str("ball_count: ", race[4], " balls leave an arc AB with fewer than two; use at least ", least));
+    assert(2 * PI * c[0] / c[8] - c[4] >= _FA_BALL_CAGE_WEB,
+           str("ball_count: ", race[4], " balls of ", race[0], " mm do not fit the ball path with ", _FA_BALL_CAGE_WEB,
+               " mm of cage between them"));
+    assert(c[2] <= fourarc_get(d, "band_width"),
+           str("band_width: ", fourarc_get(d, "band_width"), " mm does not hold the ", race[0], " mm balls' ",
+               _fa_fixed(c[2], 1), " mm cage under the flex band"));
 }
 
 
 // Section: Private helpers
 
 _FA_PARTS = [["all"], ["wave_generator"], ["flex_spline"], ["circular_spline"], ["motor_mount"], ["housing"],
-             ["output_flange"], ["end_cover"], ["assembly"]];
+             ["output_flange"], ["end_cover"], ["ball_cage"], ["assembly"]];
 
 // x with n decimals, as Python's f"{x:.nf}" (str() gives 6 significant digits)
 function _fa_fixed(x, n = 3) =

@@ -10,7 +10,7 @@ include <fourarc.scad>
 // what to draw: one part (F6 in under 2 s; the conjugate ring is swept natively), all printable parts
 // side by side, or the assembly
 // ("all" and "assembly": preview with F5; F6 needs OpenSCAD 2025: 2021.01 refuses it)
-part = "flex_spline"; // [all, wave_generator, flex_spline, circular_spline, motor_mount, housing, output_flange, end_cover, assembly]
+part = "flex_spline"; // [all, wave_generator, flex_spline, circular_spline, motor_mount, housing, output_flange, end_cover, ball_cage, assembly]
 // assembly only: distance the parts are pulled apart along the axis [mm]
 explode = 0; // [0:1:80]
 

@@ -24,7 +24,7 @@ from .openscad import comment_text, scad_string
 
 #: Part names of the entry file's ``part`` drop-down.
 PART_CHOICES = ("all", "wave_generator", "flex_spline", "circular_spline", "motor_mount", "housing", "output_flange",
-                "end_cover", "assembly")
+                "end_cover", "ball_cage", "assembly")  # ball_cage: bearing = balls only
 #: The part the entry file opens with: F6 on it takes a fraction of a second, whereas "all" and
 #: "assembly" need one CGAL union of every part (minutes in 2021.01; fine for F5 preview).
 DEFAULT_PART = "flex_spline"
