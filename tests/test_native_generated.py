@@ -30,7 +30,7 @@ def test_entry_declares_every_schema_parameter_once_by_its_name():
     for group in {p.group for p in PARAMS}:
         assert f"/* [{group}] */" in text
     assert re.search(r'^part = "flex_spline"; // \[all, wave_generator, flex_spline, circular_spline, motor_mount, '
-                     r'housing, output_flange, end_cover, assembly\]$', text, flags=re.M)
+                     r'housing, output_flange, end_cover, ball_cage, assembly\]$', text, flags=re.M)
     tooth = BY_NAME["tooth"]
     assert re.search(rf'^tooth = "{tooth.default}"; // \[{", ".join(tooth.choices)}\]$', text, flags=re.M)
     assert re.search(r"^zc = 82; // \[20:1:400\]$", text, flags=re.M)

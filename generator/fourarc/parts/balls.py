@@ -100,14 +100,12 @@ def cage_of(design: Design) -> Cage:
                 window_apex=apex, roof_start=roof_start, count=race.count)
 
 
-def check(design: Design) -> None:
-    """ParamError (naming the parameter) when the balls cannot run: too few, too many for the path,
-    too big for the cam, or a band too narrow to hold them and their cage."""
+def check(design: Design, hub_d: float) -> None:
+    """ParamError (naming the parameter) when the balls cannot run: too big for the cam (and its
+    set-screw hub of diameter ``hub_d``, mm), too few, too many for the path, or a band too narrow
+    to hold them and their cage."""
     p = design.params
     race = race_of(design)
-    from .drive import hub_size  # drive builds its parts from this module
-
-    hub_d, _ = hub_size(p)
     inner = race.groove_path.short_radius
     bore = 0.5 * p.shaft_diameter + p.shaft_fit
     if inner - bore < 3.0 or 0.5 * hub_d > inner - 1.0:

@@ -152,7 +152,7 @@ def _cam_offset(design: Design) -> tuple[float, float]:
     if p.bearing == "printed":  # perimeter-matched at cam_fit = 0 (geometry/fits.py)
         return -(0.5 * wall + p.cam_fit), 0.0
     if p.bearing == "balls":  # the groove bottom; the ball set is checked first (parts/balls.py)
-        balls.check(design)
+        balls.check(design, hub_size(p)[0])
         return balls.race_of(design).groove_offset, balls.cage_of(design).height
     b = BEARINGS_618[p.bearing]
     t = -(0.5 * wall + 0.5 * (b.od - b.bore))
