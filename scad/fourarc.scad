@@ -1508,6 +1508,7 @@ function fourarc_layout(d) =
            str("cup_length: ", _fa_fixed(cup, 1), " mm leaves the ", _fa_fixed(fourarc_hub_size(d)[1], 1),
                " mm set-screw hub on the cam no room under the diaphragm (needs >= ",
                _fa_fixed(g("band_width") + g("diaphragm") + fourarc_hub_size(d)[1] + 1, 1), " mm)"))
+    assert(g("bearing") != "balls" || _fa_balls_ok(d))  // the rolling wave generator (Section: Ball wave generator)
     let (wall_in = R - 0.5 * wall,
          bearing = _fa_bearing(g("bearing")),
          // a printed cam perimeter-matched to the flex bore at cam_fit = 0 (generator/fourarc/geometry/fits.py)
@@ -2060,7 +2061,7 @@ function fourarc_ball_cam(d) =
     [points, [for (f = ccw) _fa_reverse(f)]];
 
 module fourarc_ball_cam(d) {
-    _fa_check_balls(d);
+    assert(_fa_balls_ok(d));
     fn = fourarc_get(d, "fn");
     bw = fourarc_get(d, "band_width");
     screw = fourarc_get(d, "set_screw");
@@ -2102,7 +2103,7 @@ function fourarc_ball_cage(d) =
     [[-w, zb - c[5]], [w, zb - c[5]], [w, zb + c[7]], [0, zb + c[6]], [-w, zb + c[7]]];
 
 module fourarc_ball_cage(d) {
-    _fa_check_balls(d);
+    assert(_fa_balls_ok(d));
     c = fourarc_ball_cage_size(d);
     n = c[8];
     fn = max(fourarc_get(d, "fn"), 4 * n);
@@ -2116,26 +2117,24 @@ module fourarc_ball_cage(d) {
     }
 }
 
-// the refusals of parts/balls.py check(), in its order
-module _fa_check_balls(d) {
-    race = fourarc_ball_race(d);
-    cam = fourarc_wave_cam(d);
-    c = fourarc_ball_cage_size(d);
-    inner = fourarc_cam_R1(cam) + race[3] - fourarc_cam_E(cam);
-    bore = 0.5 * fourarc_get(d, "shaft_diameter") + fourarc_get(d, "shaft_fit");
-    R0c = fourarc_cam_R0(cam) + race[2];
-    least = ceil(PI * (fourarc_cam_R0(cam) + fourarc_cam_R1(cam) + 2 * race[2]) / (PI * R0c / 4) - 1e-9);
+// the refusals of parts/balls.py check(), in its order; true when the ball set can run (fourarc_layout() asks)
+function _fa_balls_ok(d) =
+    let (race = fourarc_ball_race(d), cam = fourarc_wave_cam(d), c = fourarc_ball_cage_size(d),
+         inner = fourarc_cam_R1(cam) + race[3] - fourarc_cam_E(cam),
+         bore = 0.5 * fourarc_get(d, "shaft_diameter") + fourarc_get(d, "shaft_fit"),
+         R0c = fourarc_cam_R0(cam) + race[2],
+         least = ceil(PI * (fourarc_cam_R0(cam) + fourarc_cam_R1(cam) + 2 * race[2]) / (PI * R0c / 4) - 1e-9))
     assert(inner - bore >= 3 && 0.5 * fourarc_hub_size(d)[0] <= inner - 1,
            str("ball_size: ", race[0], " mm balls put the groove bottom at ", _fa_fixed(inner, 1),
-               " mm on the short axis, leaving under 3 mm of cam round the bore (or the set-screw hub)"));
-    assert(race[4] >= least, str("ball_count: ", race[4], " balls leave an arc AB with fewer than two; use at least ", least));
+               " mm on the short axis, leaving under 3 mm of cam round the bore (or the set-screw hub)"))
+    assert(race[4] >= least, str("ball_count: ", race[4], " balls leave an arc AB with fewer than two; use at least ", least))
     assert(2 * PI * c[0] / c[8] - c[4] >= _FA_BALL_CAGE_WEB,
            str("ball_count: ", race[4], " balls of ", race[0], " mm do not fit the ball path with ", _FA_BALL_CAGE_WEB,
-               " mm of cage between them"));
+               " mm of cage between them"))
     assert(c[2] <= fourarc_get(d, "band_width"),
            str("band_width: ", fourarc_get(d, "band_width"), " mm does not hold the ", race[0], " mm balls' ",
-               _fa_fixed(c[2], 1), " mm cage under the flex band"));
-}
+               _fa_fixed(c[2], 1), " mm cage under the flex band"))
+    true;
 
 
 // Section: Private helpers

@@ -118,8 +118,8 @@ def test_flow_limit_caps_the_speed():
 
 
 def test_every_part_has_settings_and_a_profile():
-    assert set(printing.SETTINGS) == set(drive.PART_NAMES)
-    for part in drive.PART_NAMES:
+    assert set(printing.SETTINGS) == set(drive.PART_NAMES) | {"ball_cage"}  # the cage: bearing = balls
+    for part in printing.SETTINGS:
         ini = printing.profile_ini(part, "petg")
         keys = dict(ln.split(" = ", 1) for ln in ini.splitlines() if not ln.startswith("#"))
         s = printing.SETTINGS[part]
