@@ -20,8 +20,10 @@ import manifold3d as m3d
 import numpy as np
 from numpy.typing import NDArray
 
+from .geometry.cam import polar_radius
 from .geometry.design import ASSEMBLED_TOLERANCE, Design
 from . import sequence
+from .parts import balls as ball_parts
 from .parts import bom, drive
 from .parts.output import COVER_BOLT_START
 
@@ -94,12 +96,9 @@ def _balls(race, extra: float = 0.0) -> m3d.Manifold:
 def wave_balls(design: Design, lay: drive.Layout, extra: float = 0.0) -> m3d.Manifold:
     """The rolling wave generator's balls in the assembly: on the ball-centre path at the printed
     (round) cage's window angles, at the groove's height."""
-    from .geometry.cam import polar_radius
-    from .parts import balls
-
-    race = balls.race_of(design)
+    race = ball_parts.race_of(design)
     angles = 2.0 * math.pi * (np.arange(race.count) + 0.5) / race.count
-    z = lay.band_z + balls.groove_z(design)
+    z = lay.band_z + ball_parts.groove_z(design)
     spheres = [m3d.Manifold.sphere(0.5 * race.ball_d + extra, 48).translate([r * math.cos(a), r * math.sin(a), z])
                for r, a in zip(polar_radius(race.centre_path, angles), angles)]
     return m3d.Manifold.batch_boolean(spheres, m3d.OpType.Add)
