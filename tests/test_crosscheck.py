@@ -81,6 +81,22 @@ def test_wave_generator_variants_agree(variant, tmp_path):
                                                    rel=1e-4)
 
 
+def test_ball_cam_and_cage_agree(tmp_path):
+    """bearing = balls: the cage, its windows cut again in build123d, and (FOURARC_SLOW=1: 50 s in
+    build123d) the grooved cam of lofted layers."""
+    design = Design(validate({"bearing": "balls"}))
+    parts = ["wave_generator", "ball_cage"] if os.environ.get("FOURARC_SLOW") else ["ball_cage"]
+    report = crosscheck.check_design(design, "balls", tmp_path, only=parts)
+    assert [c.part for c in report.parts] == parts
+    for check in report.parts:
+        assert check.ok, (check.part, check.failures)
+        assert check.valid and check.bodies == 1 and check.openscad_watertight, check.part
+    cage = next(c for c in report.parts if c.part == "ball_cage")
+    ring = next(p for p in drive.build_parts(design)[1] if p.name == "ball_cage").body.layers[0]
+    solid_ring = (ShapelyPolygon(ring.outline, ring.holes).area * (ring.z1 - ring.z0))
+    assert cage.build123d_volume < 0.9 * solid_ring  # the windows are cut, not only the ring rebuilt
+
+
 # -- a wrong mesh is caught -----------------------------------------------------
 def _without_tooth_zero(outline: np.ndarray, zf: int) -> np.ndarray:
     """The flex band outline with tooth 0 (on +x) cut down to the root circle."""

@@ -227,6 +227,14 @@ def radial_hole_solid(hole: csg.RadialHole):
     return bd.Solid.extrude(face, (0.0, hole.length, 0.0))
 
 
+def window_solid(window: csg.Window):
+    """A cage window: its profile at radius r0 extruded radially to r1."""
+    bd = require_build123d()
+    face = bd.Face(bd.Wire.make_polygon([tuple(p) for p in window.points(window.r0)], close=True))
+    reach = window.r1 - window.r0
+    return bd.Solid.extrude(face, (reach * math.cos(window.angle), reach * math.sin(window.angle), 0.0))
+
+
 def part_solid(part: csg.Part, fn: int):
     """The part as a build123d Solid (a Compound if it falls apart into several bodies)."""
     body = part.body
@@ -239,10 +247,11 @@ def part_solid(part: csg.Part, fn: int):
     else:
         raise UnsupportedNode(f"{part.name}: cannot build a {type(body).__name__} body in build123d")
     cuts = body.cuts if isinstance(body, csg.Mesh) else ()  # holes the mesh already has, cut again here
+    makers = {csg.RadialHole: radial_hole_solid, csg.Window: window_solid}
     for hole in (*part.holes, *cuts):
-        if not isinstance(hole, csg.RadialHole):
+        if type(hole) not in makers:
             raise UnsupportedNode(f"{part.name}: cannot build a {type(hole).__name__} hole in build123d")
-        found = solid.cut(radial_hole_solid(hole)).solids()
+        found = solid.cut(makers[type(hole)](hole)).solids()
         solid = found[0] if len(found) == 1 else require_build123d().Compound(list(found))
     return solid
 

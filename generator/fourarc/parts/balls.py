@@ -163,20 +163,20 @@ def cam_sections(design: Design, bore: ShapelyPolygon, segments: int) -> list[tu
     return layers
 
 
-def _window_mesh(cage: Cage, angle: float, r0: float, r1: float) -> tuple[np.ndarray, np.ndarray]:
-    """One window: the pentagon (floor, sides, gable roof) in the plane tangent at ``angle``, as a
-    prism from radius r0 to r1 (closed, outward winding)."""
+def _window(cage: Cage, angle: float, r0: float, r1: float) -> csg.Window:
+    """One window: the pentagon (floor, sides, gable roof) in the plane tangent at ``angle``, swept
+    from radius r0 to r1."""
     w = 0.5 * cage.window_width
     zb = cage.z_ball
     uz = np.array([(-w, zb - cage.window_floor), (w, zb - cage.window_floor), (w, zb + cage.roof_start),
                    (0.0, zb + cage.window_apex), (-w, zb + cage.roof_start)])
-    c, s = math.cos(angle), math.sin(angle)
+    return csg.Window(uz, angle, r0, r1)
 
-    def at(rho: float) -> np.ndarray:
-        return np.column_stack([rho * c - uz[:, 0] * s, rho * s + uz[:, 0] * c, uz[:, 1]])
 
-    v = np.vstack([at(r0), at(r1)])
-    n = len(uz)
+def window_mesh(window: csg.Window) -> tuple[np.ndarray, np.ndarray]:
+    """The window's prism as a closed mesh (outward winding)."""
+    v = np.vstack([window.points(window.r0), window.points(window.r1)])
+    n = len(window.profile)
     i = np.arange(n)
     j = (i + 1) % n
     sides = np.vstack([np.column_stack([i, j + n, j]), np.column_stack([i, i + n, j + n])])
@@ -199,15 +199,16 @@ def ball_cage(design: Design, lay) -> csg.Part:  # noqa: ANN001 - drive.Layout (
     r_in, r_out = cage.mid_radius - 0.5 * cage.thickness, cage.mid_radius + 0.5 * cage.thickness
     ring = (csg.circle_points(2.0 * r_out, fn), (csg.circle_points(2.0 * r_in, fn),))
     vertices, faces = stack_mesh([(0.0, cage.height, ShapelyPolygon(ring[0], ring[1]))])
-    windows = [_window_mesh(cage, 2.0 * math.pi * (k + 0.5) / cage.count, r_in - 1.0, r_out + 1.0)
-               for k in range(cage.count)]
+    cuts = tuple(_window(cage, 2.0 * math.pi * (k + 0.5) / cage.count, r_in - 1.0, r_out + 1.0)
+                 for k in range(cage.count))
+    windows = [window_mesh(w) for w in cuts]
     offsets = np.cumsum([0] + [len(v) for v, _ in windows[:-1]])
     cut = (np.vstack([v for v, _ in windows]), np.vstack([f + o for (_, f), o in zip(windows, offsets)]))
     vertices, faces = subtract((vertices, faces), cut)
     layers = (csg.Prism(0.0, cage.height, ring[0], ring[1]),)
     ball = BALLS[p.ball_size]
     return csg.Part("ball_cage", f"ball cage ({cage.count} x {ball.what})",
-                    csg.Mesh("ball_cage", vertices, faces, layers),
+                    csg.Mesh("ball_cage", vertices, faces, layers, cuts),
                     notes=(f"Printed round; it bends onto the ball path (cage turns {cage_speed(design):.4f} per "
                            "input turn).",), color="khaki")
 

@@ -170,7 +170,7 @@ class Mesh:
     vertices: NDArray
     faces: NDArray
     layers: tuple[Prism, ...] = ()
-    cuts: tuple["RadialHole", ...] = ()
+    cuts: tuple[Union["RadialHole", "Window"], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -180,6 +180,24 @@ class RadialHole:
     d: Num
     z: float
     length: float
+
+
+@dataclass(frozen=True)
+class Window:
+    """Subtract a prism through a ring's wall: ``profile`` (k, 2) is a polygon (u, z) in the plane
+    normal to the radial direction at ``angle`` (radians; u along the tangent, counter-clockwise),
+    swept radially from ``r0`` to ``r1`` (mm)."""
+
+    profile: NDArray
+    angle: float
+    r0: float
+    r1: float
+
+    def points(self, rho: float) -> NDArray:
+        """The profile's corners at radius ``rho``, (k, 3)."""
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        u, z = self.profile[:, 0], self.profile[:, 1]
+        return np.column_stack([rho * c - u * s, rho * s + u * c, z])
 
 
 @dataclass(frozen=True)
