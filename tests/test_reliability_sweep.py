@@ -18,7 +18,8 @@ from hypothesis import strategies as st
 from fourarc.build import generate_files
 from fourarc.geometry.design import Design
 from fourarc.params.schema import ParamError, validate
-from fourarc.parts import csg, drive, measure
+from fourarc.geometry import balls as balls_mod
+from fourarc.parts import balls, csg, drive, measure
 from fourarc.params.bearings import BEARINGS_618
 from stl import render_stl
 
@@ -42,8 +43,8 @@ def designs(draw):
     zf = draw(st.integers(40, 200))
     zc = zf + draw(st.sampled_from([2, 4]))
     wall = draw(st.floats(0.8, 1.6))
-    bearing = draw(st.sampled_from(["printed", "printed", "61808", "61812", "61816"]))
-    if bearing == "printed":
+    bearing = draw(st.sampled_from(["printed", "printed", "61808", "61812", "61816", "balls"]))
+    if bearing in ("printed", "balls"):
         df = draw(st.floats(max(30.0, 0.45 * zf), 200.0))  # module of at least ~0.4 mm
     else:
         df = BEARINGS_618[bearing].od + wall
@@ -57,9 +58,9 @@ def designs(draw):
     dedendum = addendum + draw(st.floats(0.1, 0.3))
     h = _h_for_root(df, zc, zf, lam, wall, dedendum)
     band = float(np.clip(0.12 * df, 6.0, 20.0))
-    if bearing != "printed":
+    if bearing in BEARINGS_618:
         band = max(band, BEARINGS_618[bearing].width + 1.0)
-    return {
+    values = {
         "zc": zc, "zf": zf, "lambda": lam, "df": df, "h": round(h, 3), "wall": wall,
         "tooth": tooth, "flex_tooth": draw(st.sampled_from(["involute", "cycloid"])),
         "addendum": addendum, "dedendum": dedendum, "rolling_radius": 0.5 * max(addendum, dedendum) + 0.02,
@@ -72,6 +73,25 @@ def designs(draw):
         "shaft": draw(st.sampled_from(["d_flat", "round", "keyed"])),
         "fn": draw(st.sampled_from([48, 64, 96])),
     }
+    return _with_balls(values, draw) if bearing == "balls" else values
+
+
+def _with_balls(values: dict, draw) -> dict:
+    """A ball set a maker would choose: a drawn size, the fewest balls the path allows plus a few, and a band
+    as wide as their cage needs (a printed cam where the size cannot fit the cam)."""
+    values = {**values, "ball_size": draw(st.sampled_from(["4mm", "5mm", "6mm"]))}
+    try:
+        race = balls.race_of(Design(validate(values)))
+    except ParamError:
+        return values  # refused for its teeth: the test says which refusals may happen
+    values["ball_count"] = balls_mod.least_count(race) + draw(st.integers(0, 3))
+    design = Design(validate(values))
+    values["band_width"] = max(values["band_width"], math.ceil(balls.cage_of(design).height))
+    try:
+        balls.check(Design(validate(values)), drive.hub_size(design.params)[0])
+    except ParamError:
+        return {**values, "bearing": "printed"}
+    return values
 
 
 @settings(max_examples=SWEEP, derandomize=True, deadline=None,
@@ -80,6 +100,11 @@ def designs(draw):
 # the corner that raised shapely's GEOSException: a df 30 mm bb6 race whose hub is too small for the load's holes
 @example(values={"df": 30.0, "zc": 44, "zf": 40, "h": 1.1, "wall": 0.8, "output_bearing": "bb6", "centre_hole": 4.0})
 @example(values={"df": 30.0, "zc": 44, "zf": 40, "h": 1.1, "wall": 0.8, "output_bearing": "bb6", "centre_hole": 0.0})
+# a rolling wave generator (the default sweep of 10 may draw none): ten 5 mm balls, a keyed shaft, a bb6 output
+@example(values={"zc": 95, "zf": 93, "lambda": 0.99169, "df": 71.7704, "h": 1.165, "wall": 0.8578, "tooth": "involute",
+                 "addendum": 0.592, "dedendum": 0.797, "rolling_radius": 0.4185, "bearing": "balls", "band_width": 10,
+                 "centre_hole": 10.0, "output_bolt_circle": 42.5, "output_bearing": "bb6", "shaft": "keyed", "fn": 48,
+                 "ball_size": "5mm", "ball_count": 10})
 def test_random_designs_build_and_render(values, tmp_path_factory):
     design = Design(validate(values))
     try:
