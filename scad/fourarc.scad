@@ -67,6 +67,7 @@ _FOURARC_SCHEMA = [
     ["layer_height", "float", 0.2, 0.05, 0.6, [], undef],
     ["bed_size", "float", 256, 50, 2000, [], undef],
     ["band_width", "float", 10, 3, 60, [], undef],
+    ["layout", "choice", "cup", undef, undef, ["cup", "pancake"], undef],
     ["cup_length", "float", -1, 10, 800, [], -1],
     ["diaphragm", "float", 3, 1, 20, [], undef],
     ["centre_hole", "float", 10, 0, 300, [], undef],

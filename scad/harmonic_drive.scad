@@ -83,6 +83,8 @@ bed_size = 256; // [50:1:2000]
 /* [Parts] */
 // face width of the toothed band (and the cam) [mm]
 band_width = 10; // [3:0.5:60]
+// drive layout: a flex cup (diaphragm output), or a pancake (flex ring, Zf-tooth dynamic spline as output)
+layout = "cup"; // [cup, pancake]
 // flex-spline cup length, open end to diaphragm (unset: 0.8 df) [mm] (-1 = unset)
 cup_length = -1; // [-1:1:800]
 // thickness of the flex spline's diaphragm [mm]
@@ -188,6 +190,7 @@ design = fourarc_design([
     ["layer_height", layer_height],
     ["bed_size", bed_size],
     ["band_width", band_width],
+    ["layout", layout],
     ["cup_length", cup_length],
     ["diaphragm", diaphragm],
     ["centre_hole", centre_hole],

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 from types import MappingProxyType
 
-from .schema import CamShape, FlexTooth, Inputs, Material, Shaft, Tooth  # noqa: F401 - field types
+from .schema import CamShape, DriveLayout, FlexTooth, Inputs, Material, Shaft, Tooth  # noqa: F401 - field types
 from .schema import split_clearances
 
 
@@ -76,6 +76,8 @@ class Params:
     """printer bed side and build height (a part larger than it warns) [mm]"""
     band_width: float
     """face width of the toothed band (and the cam) [mm]"""
+    layout: DriveLayout
+    """drive layout: a flex cup (diaphragm output), or a pancake (flex ring, Zf-tooth dynamic spline as output)"""
     cup_length: float | None
     """flex-spline cup length, open end to diaphragm (unset: 0.8 df) [mm]"""
     diaphragm: float

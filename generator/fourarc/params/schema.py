@@ -59,6 +59,13 @@ class Shaft(StrEnum):
     KEYED = "keyed"
 
 
+class DriveLayout(StrEnum):
+    """How the drive is built (``layout``): a flex cup with a diaphragm as output, or a pancake."""
+
+    CUP = "cup"          # flex cup, diaphragm bolted to the output flange
+    PANCAKE = "pancake"  # short flex ring between a fixed Zc ring and a Zf dynamic spline (the output)
+
+
 class CamShape(StrEnum):
     """Wave-generator shape for rating and simulation (``cam_shape``)."""
 
@@ -173,6 +180,8 @@ PARAMS: tuple[Param, ...] = (
     # -- parts ----------------------------------------------------------------
     Param("band_width", "float", 10.0, "face width of the toothed band (and the cam)", "Parts",
           unit="mm", min=3.0, max=60.0, step=0.5),
+    Param("layout", "choice", "cup", "drive layout: a flex cup (diaphragm output), or a pancake (flex ring, "
+          "Zf-tooth dynamic spline as output)", "Parts", enum=DriveLayout),
     Param("cup_length", "float", None, "flex-spline cup length, open end to diaphragm (unset: 0.8 df)",
           "Parts", unit="mm", min=10.0, max=800.0, step=1.0, optional=True, unset_scad=-1),
     Param("diaphragm", "float", 3.0, "thickness of the flex spline's diaphragm", "Parts",
@@ -350,6 +359,8 @@ def check_rules(values: Mapping[str, Any]) -> None:
     if diff > 4:
         raise ParamError("zc", f"zc - zf = {diff}: a two-lobe drive takes 2 or 4 (more deforms the flex spline "
                          "by several modules)")
+    if values["layout"] == DriveLayout.PANCAKE and values["cup_length"] is not None:
+        raise ParamError("cup_length", "a pancake drive has no cup: unset cup_length (layout = \"pancake\")")
     if lam * zc / zf <= 1.0:
         raise ParamError("lambda", f"lambda * zc / zf = {lam * zc / zf:.6g} must exceed 1 "
                          "(no radial deformation otherwise, eq 3)")
