@@ -24,6 +24,16 @@ bounded below). The construction:
 
 Everything depends only on a :class:`SweepSpec` (the cam, the flex teeth and the
 tooth counts), on which the bore is cached. Lengths in mm, angles in radians; pure.
+
+The dynamic spline (pancake layout, :func:`dynamic_spec`) is the same sweep against
+a ring of Zr = Zf teeth. Derivation: a ring of Zr teeth that the flex meshes with
+turns, relative to the wave generator, by -phi (its frame), while the flex slides
+along the neutral line by psi = -phi Zr/Zf (eqs 12-20: one ring tooth passes per
+flex tooth). For the circular spline Zr = Zc. The dynamic spline turns with the
+flex's net rotation, so in its frame psi = -phi: Zr = Zf, and the tooth's motion
+there is only the wave's radial and tangential excursion (over phi = pi it comes
+back onto itself). The fold still holds: the other lobe is this one turned by
+(Zr - Zf)/2 = 0 pitches.
 """
 
 from __future__ import annotations
@@ -42,7 +52,8 @@ from . import teeth as teeth_mod
 from .flexcell import Body, FlexCellSpec, flex_cell, open_run
 from .plane import rotate
 
-__all__ = ["Body", "SweepSpec", "bore_outline", "conjugate_space", "flex_cell", "open_run", "tip_radius"]
+__all__ = ["Body", "SweepSpec", "bore_outline", "conjugate_space", "dynamic_spec", "flex_cell", "open_run",
+           "tip_radius"]
 
 #: Largest vertex displacement between consecutive sweep poses, mm.
 STEP_MM = 0.01
@@ -56,7 +67,11 @@ _DENSE_POSES = 6001
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """What the conjugate ring depends on: the flex cell (cam and flex teeth) and the tooth counts."""
+    """What the conjugate ring depends on: the flex cell (cam and flex teeth) and the tooth counts.
+
+    ``zc`` is the teeth of the ring being cut: Zc for the circular spline, Zf for the
+    dynamic spline (:func:`dynamic_spec`); the cam in ``cell`` is the design's either way.
+    """
 
     cell: FlexCellSpec
     zc: int
@@ -70,6 +85,17 @@ class SweepSpec:
     def Rc(self) -> float:
         """Circular-spline pitch radius mt Zc / 2 (section 3.1)."""
         return 0.5 * self.cell.teeth.module * self.zc
+
+
+def dynamic_spec(spec: SweepSpec) -> SweepSpec:
+    """The dynamic spline's sweep (pancake layout): the same flex cell and cam against a ring of Zf teeth.
+
+    In that ring's frame the flex has no net rotation: psi = -phi Zf/Zf = -phi
+    (eqs 12-20 with Zr = Zf, module docstring), so the envelope is cut by the wave
+    alone; everything else (pose picking, scallop hulls, fold, simplification) is
+    the circular spline's construction.
+    """
+    return SweepSpec(spec.cell, spec.zf, spec.zf)
 
 
 def _cap(spec: SweepSpec, local: NDArray) -> NDArray:
@@ -91,10 +117,11 @@ def tip_radius(spec: SweepSpec) -> float:
 
 
 def lobe_poses(spec: SweepSpec, wg_angles: NDArray, local: NDArray) -> NDArray:
-    """A local outline of flex tooth 0 in the circular spline's frame at wave-generator angles phi.
+    """A local outline of flex tooth 0 in the ring's frame at wave-generator angles phi.
 
-    Shape (len(phi), n, 2): placed on the four-arc line at s = R psi, psi = -phi Zc/Zf,
-    then turned by phi (the wave generator's frame turns by phi against the circular spline).
+    Shape (len(phi), n, 2): placed on the four-arc line at s = R psi, psi = -phi Zr/Zf
+    (Zr = ``spec.zc``: Zc for the circular spline, Zf for the dynamic spline), then
+    turned by phi (the wave generator's frame turns by phi against the ring).
     """
     psi = cam_mod.flex_rotation(wg_angles, spec.zc, spec.zf)
     points, normals, _ = cam_mod.neutral_frame(spec.cam, spec.cam.R * psi)

@@ -31,6 +31,17 @@ def reduction_ratio(zc: int, zf: int) -> float:
     return zf / (zc - zf)
 
 
+def output_rotation(wg_angle: float, zc: int, zf: int) -> float:
+    """Output rotation (rad) for wave-generator angle phi, circular spline fixed: -phi (Zc - Zf)/Zf.
+
+    The flex turns by phi + psi in the circular spline's frame, psi = -phi Zc/Zf
+    (eqs 12-20); the cup's diaphragm and the pancake's dynamic spline (Zf teeth,
+    no net rotation against the flex) both turn with it. Negative: the output
+    turns against the input, |ratio| = :func:`reduction_ratio`.
+    """
+    return -wg_angle * (zc - zf) / zf
+
+
 @dataclass(frozen=True)
 class KinematicPitch:
     """Kinematic pitch radii of the arc-AB equivalent pair (mm) and its module."""

@@ -110,15 +110,19 @@ def printed_circular_outline(design: Design) -> NDArray:
     With t = f it is exactly the bore opened by the one ``clearance`` of before. Every
     tooth form, conjugate included, goes through the same offsets.
     """
+    return _printed_bore(design, circular_outline(design), design.params.zc, tip_and_root_radii(design))
+
+
+def _printed_bore(design: Design, nominal: NDArray, z: int, radii: tuple[float, float]) -> NDArray:
+    """A ring's nominal bore of ``z`` teeth and (tip, root) ``radii`` opened as :func:`printed_circular_outline` says, mm."""
     p = design.params
     quad = max(1, p.fn // 4)
-    nominal = circular_outline(design)
     opened = offset_outline(nominal, p.flank_clearance, quad_segs=quad)
     if p.tip_clearance > p.flank_clearance:
-        r_tip, r_root = tip_and_root_radii(design)
-        tips = shapely.Polygon(zone_circle(r_tip + p.tip_clearance, p.zc))
+        r_tip, r_root = radii
+        tips = shapely.Polygon(zone_circle(r_tip + p.tip_clearance, z))
         root_zone = shapely.Polygon(offset_outline(nominal, p.tip_clearance, quad_segs=quad)).difference(
-            shapely.Polygon(zone_circle(r_root - ROOT_ZONE_MODULES * design.mt, p.zc)))
+            shapely.Polygon(zone_circle(r_root - ROOT_ZONE_MODULES * design.mt, z)))
         united = shapely.union_all([shapely.Polygon(opened), tips, root_zone])
         if united.geom_type != "Polygon":
             united = max(united.geoms, key=lambda g: g.area)
@@ -127,6 +131,25 @@ def printed_circular_outline(design: Design) -> NDArray:
         opened = offset_outline(offset_outline(bore, -p.tip_radius, quad_segs=quad), p.tip_radius, quad_segs=quad)
     grown = offset_outline(opened, p.tip_radius, quad_segs=quad)
     return offset_outline(grown, -p.tip_radius, quad_segs=quad)
+
+
+# -- the pancake layout's dynamic spline (Zf teeth, the output) -------------------
+def dynamic_outline(design: Design) -> NDArray:
+    """Closed CCW bore (nominal) of the dynamic spline: the flex teeth's envelope against a Zf ring, mm.
+
+    Always conjugate (:func:`fourarc.geometry.conjugate.dynamic_spec`), whatever ``tooth``;
+    space 0 centred on +x. Its tips and roots are where the circular spline's conjugate
+    ones are (the same flex tips and root land at the long axis, :func:`tip_and_root_radii`).
+    """
+    return conjugate.bore_outline(conjugate.dynamic_spec(design.sweep_spec))
+
+
+def printed_dynamic_outline(design: Design) -> NDArray:
+    """The dynamic spline's bore as printed: the circular spline's clearance convention
+    (:func:`printed_circular_outline`, flank and tip clearance), on Zf teeth, mm."""
+    long_axis = design.cam.long_radius - design.cam.R0  # conjugate tips and roots (tip_and_root_radii)
+    radii = (long_axis + design.flex_tooth.low_radius, long_axis + design.flex_tooth.high_radius)
+    return _printed_bore(design, dynamic_outline(design), design.params.zf, radii)
 
 
 def printed_flex_outline(design: Design) -> NDArray:
