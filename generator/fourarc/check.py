@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from .geometry.design import ASSEMBLED_TOLERANCE, Design
 from . import sequence
-from .parts import bom, drive
+from .parts import bom, drive, pancake
 from .parts.output import COVER_BOLT_START
 
 COLLISION_MM3 = 1e-3
@@ -34,6 +34,8 @@ HEAD_SEGMENTS = 96
 #: Least face under a head: a ring of MIN_HEAD_BEARING round it, less 2 % for the polygons of head and hole.
 HEAD_SEAT_MM2 = 0.98 * math.pi * (0.25 * bom.M3_HEAD[0] ** 2 - (0.5 * bom.M3_HEAD[0] - bom.MIN_HEAD_BEARING) ** 2)
 INTENDED = {frozenset({"wave_generator", "flex_spline"}), frozenset({"flex_spline", "circular_spline"})}
+#: The pancake's dynamic spline (file output_flange) meshes with the flex ring's upper half as the circular spline does.
+INTENDED_PANCAKE = INTENDED | {frozenset({"flex_spline", "output_flange"})}
 
 
 @dataclass(frozen=True)
@@ -112,12 +114,36 @@ def _screw_sites(design: Design, lay: drive.Layout) -> dict[str, tuple[list[tupl
                  0.5 * d * math.sin(math.radians(start + 360.0 * k / count))) for k in range(count)]
 
     nema = 0.5 * drive.NEMA17_BOLT_SQUARE
+    if lay.pancake is not None:  # both sets into the housing ring, the cover's between (parts/pancake.py)
+        return {
+            "housing": (ring(p.housing_bolts, lay.housing_bolt_circle, 30.0), 0.0, +1.0),
+            "end cover": (ring(p.cover_bolts, lay.housing_bolt_circle, pancake.cover_bolt_start(p)),
+                          out.z_cover_top, -1.0),
+            "motor": ([(sx * nema, sy * nema) for sx in (-1, 1) for sy in (-1, 1)], p.mount_thickness, -1.0),
+        }
     return {
         "housing": (ring(p.housing_bolts, lay.housing_bolt_circle, 30.0), 0.0, +1.0),
         "end cover": (ring(p.cover_bolts, out.cover_bolt_circle, COVER_BOLT_START), out.z_cover_top, -1.0),
         "output flange": (ring(p.output_bolts, lay.bolt_circle, 0.0), out.z_diaphragm - p.diaphragm, +1.0),
         "motor": ([(sx * nema, sy * nema) for sx in (-1, 1) for sy in (-1, 1)], p.mount_thickness, -1.0),
     }
+
+
+def _retention(pc: pancake.Pancake, solids: Mapping[str, m3d.Manifold]) -> list[tuple[str, str, bool]]:
+    """The pancake's flex ring between its two lips: moved down by NUDGE its bottom face meets the
+    circular spline's lip, moved up by its play + NUDGE its top face meets the dynamic spline's; each
+    measured in a NUDGE-thick slab of the rendered ring just beyond the flex ring's face."""
+    flex = solids["flex_spline"]
+    big = 4000.0
+
+    def slab(z0: float) -> m3d.Manifold:
+        return m3d.Manifold.cube([big, big, NUDGE]).translate([-0.5 * big, -0.5 * big, z0])
+
+    below = solids["circular_spline"] ^ slab(pc.z_band - NUDGE)
+    above = solids["output_flange"] ^ slab(pc.z_band_top + pancake.FLEX_PLAY)
+    down = (flex.translate([0.0, 0.0, -NUDGE]) ^ below).volume() > COLLISION_MM3
+    up = (flex.translate([0.0, 0.0, pancake.FLEX_PLAY + NUDGE]) ^ above).volume() > COLLISION_MM3
+    return [("circular_spline lip", "flex_spline", down), ("flex_spline", "output_flange lip", up)]
 
 
 def _head_seat_mm2(head_z: float, direction: float, x: float, y: float, part: m3d.Manifold) -> float:
@@ -137,12 +163,13 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
     bought, stacked = _bought_solids(out)
     problems: list[str] = []
 
+    intended = INTENDED_PANCAKE if lay.pancake is not None else INTENDED
     collisions = []
     bodies = dict(solids, **bought)
     keys = list(bodies)
     for i, a in enumerate(keys):
         for bname in keys[i + 1:]:
-            if frozenset({a, bname}) in INTENDED:
+            if frozenset({a, bname}) in intended:
                 continue
             v = (bodies[a] ^ bodies[bname]).volume()
             if v > COLLISION_MM3:
@@ -150,8 +177,17 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
                 problems.append(f"{a} and {bname} overlap by {v:.3f} mm^3")
 
     contacts = []
-    for lower, upper in (("motor_mount", "circular_spline"), ("circular_spline", "housing"),
-                         ("housing", "end_cover"), ("flex_spline", "output_flange"), *stacked):
+    pairs = ((("motor_mount", "circular_spline"), ("circular_spline", "housing"), ("housing", "end_cover"))
+             if lay.pancake is not None else
+             (("motor_mount", "circular_spline"), ("circular_spline", "housing"),
+              ("housing", "end_cover"), ("flex_spline", "output_flange"), *stacked))
+    if lay.pancake is not None:
+        for lower, upper, touching in _retention(lay.pancake, solids):
+            contacts.append((lower, upper, touching))
+            if not touching:
+                problems.append(f"the flex ring can walk out: no {lower if 'lip' in lower else upper} stops it "
+                                f"within {pancake.FLEX_PLAY + NUDGE:g} mm")
+    for lower, upper in pairs:
         moved = bodies[upper].translate([0, 0, -NUDGE])
         touching = (bodies[lower] ^ moved).volume() > COLLISION_MM3
         contacts.append((lower, upper, touching))
@@ -207,7 +243,7 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
     placed = dict(bodies, **{role: m3d.Manifold.batch_boolean(parts, m3d.OpType.Add)
                              for role, parts in screw_solids.items()})
     order = sequence.check_sequence(sequence.steps(design, lay), placed,
-                                    sequence.allowed_pairs(design, lay, INTENDED))
+                                    sequence.allowed_pairs(design, lay, intended))
     for row in order.steps:
         for what, v in row["passes_through"].items():
             problems.append(f"assembly step {row['step']}: {what} on the way in ({v:.1f} mm^3)")

@@ -64,6 +64,8 @@ def steps(design: Design, lay: drive.Layout) -> tuple[Step, ...]:
              "round": "on the round shaft"}[str(p.shaft)]
     fix = (f"; tighten the M3x{drive.grub_length(p, bom.M3_LENGTHS)} grub screw in the hub on the cam's top face with a 1.5 mm hex key"
            if p.set_screw > 0 else "")
+    if lay.pancake is not None:
+        return _pancake_steps(design, lay, screw, shaft, fix)
     bearing = ("output_bearing_outer_ring", "output_bearing_inner_ring") if out.bearing else ()
     flange = (f"Output flange onto the diaphragm: {screw('output flange')} from inside the cup."
               if p.output_bolts > 0 else "Output flange onto the diaphragm.")
@@ -95,6 +97,31 @@ def steps(design: Design, lay: drive.Layout) -> tuple[Step, ...]:
              (), 0),
     ]
     return tuple(seq)
+
+
+def _pancake_steps(design: Design, lay: drive.Layout, screw, shaft: str, fix: str) -> tuple[Step, ...]:
+    """The pancake's order (parts/pancake.py): every part in from above, the housing screws from below."""
+    p = design.params
+    return (
+        Step(f"Motor mount onto the NEMA 17, pilot boss in the {p.pilot_diameter:g} mm hole: "
+             f"{screw('motor')}.", ("motor_mount", "screws:motor")),
+        Step("Circular spline onto the motor mount, holes aligned, its pockets over the motor screws' heads.",
+             ("circular_spline",)),
+        Step("Housing ring onto the circular spline, holes aligned: "
+             f"{screw('housing')} from under the motor mount.", ("housing",)),
+        Step("", ("screws:housing",), FROM_BELOW),
+        Step(f"Wave generator onto the shaft, {shaft}, down through the circular spline's lip until its lower "
+             f"face is level with the lip's top{fix}.", ("wave_generator",)),
+        Step("Grease the cam and push the flex ring over it down onto the lip: it takes the four-arc shape and "
+             "its teeth engage the circular spline at the long axis.", ("flex_spline",)),
+        Step("Dynamic spline (the output, file output_flange) down over the flex ring's upper half, its load face "
+             "up: its teeth engage the flex ring at the long axis.", ("output_flange",)),
+        Step("Set the balls one by one into the dynamic spline's groove over the housing's half groove; grease "
+             "them.", ("balls",), 0),
+        Step(f"End cover onto the housing ring: {screw('end cover')}.", ("end_cover", "screws:end cover")),
+        Step(f"Turn the motor shaft by hand: the output (the dynamic spline) turns 1/{p.zf / (p.zc - p.zf):g} "
+             "of a turn the other way.", (), 0),
+    )
 
 
 def numbered(seq: Sequence[Step]) -> list[tuple[int, Step]]:

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 from ..geometry.design import Design
 from ..params.schema import ParamError
-from . import drive, measure, printing
+from . import drive, measure, pancake, printing
 from .limits import HEAD_SEAT_MAX_MM, M3_HEAD, MIN_HEAD_BEARING  # noqa: F401 - their home; check.py reads them here
 from ..params.bearings import BEARINGS_618
 from .output import MIN_ENGAGEMENT, THREAD_DEPTH, cover_thread_depth
@@ -84,6 +84,15 @@ def screws(design: Design, lay: drive.Layout | None = None) -> tuple[Screw, ...]
         length = screw_length(param, clamp, thread)
         return Screw(role, f"M3x{length:g} socket head (ISO 4762)", length, count, clamp, thread, into, through)
 
+    if lay.pancake is not None:  # the housing ring takes both sets (parts/pancake.py), the cover's between
+        ring = out.z_top - out.z_housing
+        return (
+            screw("housing", out.z_housing, ring - 0.5, p.housing_bolts, "housing",
+                  ("motor_mount", "circular_spline"), "housing_bolts"),
+            screw("end cover", out.z_cover_top - out.z_top, ring - 0.5, p.cover_bolts, "housing", ("end_cover",),
+                  "cover_thickness"),
+            screw("motor", p.mount_thickness, NEMA17_THREAD, 4, "motor", ("motor_mount",), "mount_thickness"),
+        )
     return (
         screw("housing", p.mount_thickness + cs_height, THREAD_DEPTH - 0.5, p.housing_bolts, "housing",
               ("motor_mount", "circular_spline"), "housing_bolts"),

@@ -27,11 +27,11 @@ from shapely.geometry import Polygon as ShapelyPolygon
 from ..geometry import cam as cam_mod
 from ..geometry import fits, outlines
 from ..geometry.design import Design
-from ..params.schema import ParamError, Shaft
+from ..params.schema import DriveLayout, ParamError, Shaft
 from ..params.fields import Params
 from . import csg, limits
 from ..params.bearings import BEARINGS_618
-from . import measure
+from . import measure, pancake
 from .mesh import radial_hole_mesh, ring_with_angles, stack_mesh, subtract
 from .output import OutputStack, end_cover, housing, output_flange, output_stack
 
@@ -64,6 +64,7 @@ class Layout:
     band_z: float         # assembly height of the band's lower face
     bearing_width: float
     output: OutputStack | None = None  # the output side's stack-up (set by :func:`layout`)
+    pancake: pancake.Pancake | None = None  # layout = "pancake": its stack-up (parts/pancake.py)
 
 
 def layout(design: Design) -> Layout:
@@ -114,6 +115,10 @@ def layout(design: Design) -> Layout:
     lay = Layout(cup_length=cup, wall_in=wall_in, wall_out=wall_out, bolt_circle=bolt_circle,
                  cam_offset=cam_offset, housing_d=housing_d, housing_bolt_circle=housing_bolt_circle,
                  band_z=p.mount_thickness + p.head_clearance, bearing_width=bearing_width)
+    if p.layout == DriveLayout.PANCAKE:  # its own output side and housing sizes (parts/pancake.py)
+        lay = pancake.layout(design, lay)
+        _check_plate_holes(design, lay.housing_d, lay.housing_bolt_circle)
+        return lay
     out = output_stack(design, lay)
     _check_load_holes(design, out)
     return dataclasses.replace(lay, output=out)
@@ -426,12 +431,16 @@ def _checked(guards: tuple[csg.Limit, ...]) -> tuple[csg.Limit, ...]:
 def build_parts(design: Design) -> tuple[Layout, tuple[csg.Part, ...]]:
     """Every printable part of a design, in :data:`PART_NAMES` order."""
     lay = layout(design)
+    if lay.pancake is not None:
+        return lay, pancake.build_parts(design, lay, wave_generator, motor_mount)
     parts = tuple(make(design, lay) for make in (wave_generator, flex_spline, circular_spline, motor_mount))
     return lay, parts + tuple(make(design, lay, lay.output) for make in (housing, output_flange, end_cover))
 
 
 def placements(design: Design, lay: Layout) -> dict[str, tuple[tuple[float, float, float], bool]]:
     """Where each print-oriented part sits in the assembly: (translation, mirrored in z first)."""
+    if lay.pancake is not None:
+        return pancake.placements(design, lay)
     p = design.params
     out = lay.output
     return {
