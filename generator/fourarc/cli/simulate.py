@@ -52,7 +52,7 @@ def _progress(done: int, total: int) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..emit.report import to_json
     from ..geometry.design import Design
-    from ..sim import contact_summary, printed_contact, printed_penetration, simulate, summary
+    from ..sim import contact_summary, meshes, printed_contact, printed_penetration, simulate, summary
 
     steps = _steps(args.steps)
     for flag, path, ext in (("--plot", args.plot, ".png"), ("--animate", args.animate, ".gif")):
@@ -62,19 +62,47 @@ def run(args: argparse.Namespace) -> int:
     design = Design(inputs)
     design.flex_tooth, design.circular_space  # noqa: B018 - impossible teeth are input errors
     show = sys.stderr.isatty() and steps >= 120
-    sim = simulate(design, steps=steps, cam=args.cam, progress=_progress if show else None)
-    contact, line = printed_contact(design, sim)
-    obj = summary(sim)
-    obj["first_contact"] = contact_summary(contact, line)
-    obj["printed_penetration_mm"] = round(float(printed_penetration(design, steps=steps, start=float(sim.wg_angle[0])).max()), 7)
+    results = {}
+    for mesh in meshes(design):  # the pancake has two: the fixed circular spline and the dynamic spline
+        sim = simulate(design, steps=steps, cam=args.cam, progress=_progress if show else None, mesh=mesh)
+        contact, line = printed_contact(design, sim, mesh)
+        obj = summary(sim)
+        obj["first_contact"] = contact_summary(contact, line)
+        obj["printed_penetration_mm"] = round(float(printed_penetration(
+            design, steps=steps, start=float(sim.wg_angle[0]), mesh=mesh).max()), 7)
+        results[str(mesh)] = (sim, contact, obj)
+    sim, contact, obj = results["circular"]
     written = _pictures(design, sim, contact, args)
+    if len(results) > 1:
+        obj = {"layout": "pancake", **{m: o for m, (_, _, o) in results.items()},
+               "output_backlash_arcmin": _output_backlash([o for _, _, o in results.values()])}
     if args.json:
         sys.stdout.write(to_json(obj))
+    elif len(results) > 1:
+        sys.stdout.write("".join(_text(f"{name}, {m} mesh", design, o, args.cam, sim.zc)
+                                 for m, (sim, _, o) in results.items()))
+        total = obj["output_backlash_arcmin"]
+        sys.stdout.write(f"\n  output backlash (sum of both meshes, as assembled) {total['as_assembled']['min']:.2f} - "
+                         f"{total['as_assembled']['max']:.2f} arcmin; on the design cam "
+                         f"{total['design_cam']['min']:.2f} - {total['design_cam']['max']:.2f} arcmin\n")
     else:
         sys.stdout.write(_text(name, design, obj, args.cam))
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
     return 0
+
+
+def _output_backlash(objs: list[dict]) -> dict:
+    """The pancake's output backlash: the sum of both meshes' (the flex ring between them), arcmin.
+
+    Each mesh repeats on its own period (2 pi/Zc, 2 pi/Zf), so the sum is bounded by the sums of
+    their least and greatest values.
+    """
+    def span(key) -> dict:
+        return {"min": round(sum(key(o)["min"] for o in objs), 4), "max": round(sum(key(o)["max"] for o in objs), 4)}
+
+    return {"as_assembled": span(lambda o: o["first_contact"]["backlash_arcmin"]),
+            "design_cam": span(lambda o: o["backlash_arcmin"])}
 
 
 def _pictures(design, sim, contact, args: argparse.Namespace) -> list[Path]:
@@ -96,11 +124,11 @@ def _pictures(design, sim, contact, args: argparse.Namespace) -> list[Path]:
     return written
 
 
-def _text(name: str, design, obj: dict, cam: str) -> str:
+def _text(name: str, design, obj: dict, cam: str, ring_teeth: int | None = None) -> str:
     from ..sim import INTERFERENCE_MM
 
     p = design.params
-    period = 360.0 / p.zc
+    period = 360.0 / (ring_teeth or p.zc)
     worst = obj["worst"]
     if obj["max_penetration_mm"] > INTERFERENCE_MM:
         verdict = "INTERFERES"

@@ -203,6 +203,16 @@ def _prism(z0: float, z1: float, outline, holes) -> csg.Prism:
     return csg.Prism(float(z0), float(z1), outer, inner)
 
 
+def _baked(points: np.ndarray) -> np.ndarray:
+    """A printed bore simplified to the conjugate envelope's own tolerance (about 1 um), CCW, no end repeat."""
+    import shapely
+
+    from ..geometry.conjugate import SIMPLIFY_MM
+
+    ring = shapely.simplify(shapely.Polygon(points), SIMPLIFY_MM)
+    return np.asarray(shapely.geometry.polygon.orient(ring, 1.0).exterior.coords)[:-1]
+
+
 def flex_ring(design: Design, lay) -> csg.Part:
     """The flex ring: the toothed band alone, ``band_width`` tall, its bore the cam's perimeter.
 
@@ -228,7 +238,7 @@ def circular_ring(design: Design, lay) -> csg.Part:
     lip = csg.circle_points(2.0 * pc.lip_r, p.fn)
     square = 0.5 * 31.0 * math.sqrt(2.0)  # NEMA 17 bolt square's half diagonal
     heads = tuple(csg.ring_of_circles(4, 2.0 * square, limits.M3_HEAD[0] + 2.0 * HEAD_ROOM, 45.0))
-    bore = outlines.printed_circular_outline(design)
+    bore = _baked(outlines.printed_circular_outline(design))
     layers = (_prism(0.0, pc.pocket_h, outer, (lip, *heads, *bolts)),
               _prism(pc.pocket_h, p.head_clearance, outer, (lip, *bolts)),
               _prism(p.head_clearance, p.head_clearance + pc.face, outer, (bore, *bolts)))
@@ -247,7 +257,7 @@ def dynamic_spline(design: Design, lay) -> csg.Part:
     p = design.params
     pc: Pancake = lay.pancake
     race = pc.race
-    bore = outlines.printed_dynamic_outline(design)
+    bore = _baked(outlines.printed_dynamic_outline(design))
     lip = csg.circle_points(2.0 * pc.lip_r, p.fn)
     loads = tuple(csg.ring_of_circles(p.output_bolts, pc.load_bolt_circle, p.tap_hole, 0.0))
     h = pc.z_dyn_top - pc.z_dyn

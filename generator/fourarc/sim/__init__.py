@@ -16,11 +16,11 @@ import numpy as np
 from ..geometry import outlines
 from ..geometry.design import Design
 from ..params.schema import ParamError, Tooth
-from .bodies import SimCam
+from .bodies import MeshName, SimCam
 from .engine import (CONTACT_MM, INTERFERENCE_MM, FirstContact, Simulation, first_contact, mesh_period,
                      printed_penetration, simulate)
 
-__all__ = ["CONTACT_MM", "INTERFERENCE_MM", "FirstContact", "MeshCheck", "Simulation", "check_mesh",
+__all__ = ["CONTACT_MM", "INTERFERENCE_MM", "FirstContact", "MeshCheck", "MeshName", "meshes", "Simulation", "check_mesh",
            "contact_summary", "first_contact", "interference_warnings", "mesh_period", "printed_contact",
            "segment_name", "simulate", "summary"]
 
@@ -105,7 +105,7 @@ def contact_summary(fc: FirstContact, line: str) -> dict[str, Any]:
     return out
 
 
-def printed_contact(design: Design, sim: Simulation) -> tuple[FirstContact, str]:
+def printed_contact(design: Design, sim: Simulation, mesh: str = MeshName.CIRCULAR) -> tuple[FirstContact, str]:
     """First contact on the as-assembled line, and which line that is.
 
     When the wave generator leaves the flex ring on the design four-arc (no
@@ -123,7 +123,7 @@ def printed_contact(design: Design, sim: Simulation) -> tuple[FirstContact, str]
     if on_design and sim.cam == SimCam.FOURARC:
         reuse = (np.radians(sim.backlash_ccw_arcmin / 60.0), np.radians(sim.backlash_cw_arcmin / 60.0))
     phi0 = float(sim.wg_angle[0])
-    return first_contact(design, steps=sim.steps, start=phi0, backlash=reuse), name
+    return first_contact(design, steps=sim.steps, start=phi0, backlash=reuse, mesh=mesh), name
 
 
 @dataclass(frozen=True)
@@ -145,6 +145,11 @@ class MeshCheck:
             raise ParamError("tooth", f"interference (--strict): {self.warnings[0].removeprefix('tooth: ')}")
 
 
+def meshes(design: Design) -> tuple[str, ...]:
+    """The meshes a design has: the circular spline's, and the pancake's dynamic spline's."""
+    return (MeshName.CIRCULAR, MeshName.DYNAMIC) if design.params.layout == "pancake" else (MeshName.CIRCULAR,)
+
+
 def check_mesh(design: Design, steps: int = CHECK_STEPS) -> MeshCheck:
     """Simulate one mesh period at nominal geometry (no backlash) and report what would stop a print.
 
@@ -152,8 +157,15 @@ def check_mesh(design: Design, steps: int = CHECK_STEPS) -> MeshCheck:
     that never touch (the backlash is then more than the clearance gives), and
     for a conjugate ring on circular-spline tips thinner than a 0.4 mm nozzle line.
     """
-    sim = simulate(design, steps=steps, backlash=False)
+    sims = [simulate(design, steps=steps, backlash=False, mesh=m) for m in meshes(design)]
     out: list[str] = []
+    for mesh, dyn in zip(meshes(design)[1:], sims[1:]):  # the pancake's dynamic spline
+        if dyn.interferes:
+            step, tooth = dyn.worst
+            out.append(f"tooth: flex teeth cut {1000 * dyn.max_penetration:.1f} um into the {mesh} spline (worst "
+                       f"at wave-generator angle {math.degrees(dyn.wg_angle[step]):.3f} deg, tooth {tooth}; limit "
+                       f"{1000 * INTERFERENCE_MM:.0f} um): the drive interferes")
+    sim = sims[0]
     contact = sim.teeth_in_contact
     if sim.interferes:
         step, tooth = sim.worst
@@ -171,7 +183,7 @@ def check_mesh(design: Design, steps: int = CHECK_STEPS) -> MeshCheck:
         if thick < 0.4:
             out.append(f"tooth: printed circular-spline teeth are {thick:.2f} mm thick near the tip "
                        "(under a 0.4 mm nozzle line); raise h or the flex addendum, or lower the clearance")
-    return MeshCheck(max_penetration_mm=sim.max_penetration, teeth_in_contact_min=int(contact.min()),
+    return MeshCheck(max_penetration_mm=max(x.max_penetration for x in sims), teeth_in_contact_min=int(contact.min()),
                      teeth_in_contact_max=int(contact.max()), warnings=tuple(out))
 
 

@@ -158,15 +158,34 @@ def neutral_line(design: Design, cam: str = "fourarc") -> NeutralLine:
     return FourArcLine(design.cam)
 
 
-def circular_tooth(design: Design, printed: bool = False) -> Body:
-    """Circular-spline tooth 0 in its own frame, nominal or as printed (bore opened by the clearance).
+class MeshName(StrEnum):
+    """Which ring a simulation meshes the flex teeth with."""
 
-    Cut from the ring outside :func:`fourarc.geometry.outlines.circular_outline`
-    (or :func:`~fourarc.geometry.outlines.printed_circular_outline`) by the radial
-    lines through the centres of spaces 0 and 1, closed by an arc outside the root.
+    CIRCULAR = "circular"  # the fixed Zc ring (both layouts)
+    DYNAMIC = "dynamic"    # the pancake's Zf dynamic spline, the output
+
+
+def ring_teeth(design: Design, mesh: str = MeshName.CIRCULAR) -> int:
+    """Teeth of the ring meshed: Zc, or Zf for the dynamic spline."""
+    return design.params.zf if mesh == MeshName.DYNAMIC else design.params.zc
+
+
+def ring_bore(design: Design, mesh: str = MeshName.CIRCULAR, printed: bool = False) -> NDArray:
+    """The meshed ring's bore, nominal or as printed (:mod:`fourarc.geometry.outlines`), mm."""
+    if mesh == MeshName.DYNAMIC:
+        return outlines.printed_dynamic_outline(design) if printed else outlines.dynamic_outline(design)
+    return outlines.printed_circular_outline(design) if printed else outlines.circular_outline(design)
+
+
+def circular_tooth(design: Design, printed: bool = False, mesh: str = MeshName.CIRCULAR) -> Body:
+    """Tooth 0 of the meshed ring (circular spline, or the pancake's dynamic spline) in its own frame,
+    nominal or as printed (bore opened by the clearance).
+
+    Cut from the ring outside :func:`ring_bore` by the radial lines through the
+    centres of spaces 0 and 1, closed by an arc outside the root.
     """
-    bore = outlines.printed_circular_outline(design) if printed else outlines.circular_outline(design)
-    zc = design.params.zc
+    bore = ring_bore(design, mesh, printed)
+    zc = ring_teeth(design, mesh)
     pitch = 2.0 * math.pi / zc
     r_out = float(np.hypot(bore[:, 0], bore[:, 1]).max()) + 0.5 * design.mt
     a = np.linspace(0.0, pitch, 33)
@@ -214,9 +233,9 @@ class Bodies:
         return 1.05 * float(np.max(np.hypot(uv[:, 0], rho + uv[:, 1]))) / rho
 
 
-def bodies(design: Design, cam: str = "fourarc") -> Bodies:
-    """The simulation's bodies for a design and cam."""
+def bodies(design: Design, cam: str = "fourarc", mesh: str = MeshName.CIRCULAR) -> Bodies:
+    """The simulation's bodies for a design, cam and meshed ring (``zc`` is that ring's teeth)."""
     p = design.params
     return Bodies(line=neutral_line(design, cam), cell=flex_cell(design.flex_cell_spec),
-                  tooth=circular_tooth(design), tooth_printed=circular_tooth(design, printed=True),
-                  zf=p.zf, zc=p.zc)
+                  tooth=circular_tooth(design, mesh=mesh), tooth_printed=circular_tooth(design, True, mesh),
+                  zf=p.zf, zc=ring_teeth(design, mesh))

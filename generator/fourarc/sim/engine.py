@@ -53,7 +53,7 @@ from ..geometry import outlines
 from ..geometry import teeth as teeth_mod
 from ..geometry.plane import rotate
 from ..geometry.design import Design
-from .bodies import Bodies, bodies
+from .bodies import Bodies, MeshName, bodies, ring_bore, ring_teeth
 
 #: Two bodies closer than this are in contact, mm (5 um: below a printer's resolution).
 CONTACT_MM = 0.005
@@ -138,26 +138,29 @@ class Simulation:
         return ((s < -quarter) | (s >= quarter)).astype(int)
 
 
-def mesh_period(design: Design) -> float:
-    """The wave-generator angle after which the drive's configuration repeats: 2 pi / Zc (rad)."""
-    return 2.0 * math.pi / design.params.zc
+def mesh_period(design: Design, mesh: str = MeshName.CIRCULAR) -> float:
+    """The wave-generator angle after which a mesh's configuration repeats: 2 pi / Zr (rad), Zr the ring's
+    teeth (Zc; Zf for the pancake's dynamic spline, against which the flex has no net rotation)."""
+    return 2.0 * math.pi / ring_teeth(design, mesh)
 
 
 def simulate(design: Design, steps: int = 360, cam: str = "fourarc", start: float = 0.0, periods: int = 1,
-             backlash: bool = True, progress: Callable[[int, int], None] | None = None) -> Simulation:
+             backlash: bool = True, progress: Callable[[int, int], None] | None = None,
+             mesh: str = MeshName.CIRCULAR) -> Simulation:
     """Simulate ``periods`` mesh periods from wave-generator angle ``start`` (rad) in ``steps`` steps.
 
     ``cam`` is ``"fourarc"`` or ``"sinusoid"`` (eq 1, same delta, length pi df)
-    on the same teeth. ``progress(done, total)`` is called after each batch.
+    on the same teeth. ``progress(done, total)`` is called after each batch. ``mesh``:
+    the ring meshed (``"dynamic"``: the pancake's Zf ring, in whose frame psi = -phi).
     """
     if steps < 1:
         raise ValueError("steps must be at least 1")
-    b = bodies(design, cam)
-    span = periods * mesh_period(design)
+    b = bodies(design, cam, mesh)
+    span = periods * mesh_period(design, mesh)
     phi = start + span * np.arange(steps) / steps
     end = start + span
     p = design.params
-    psi_all = -np.concatenate([phi, [end]]) * p.zc / p.zf
+    psi_all = -np.concatenate([phi, [end]]) * b.zc / p.zf
     s_all = np.arange(b.zf) * (b.line.perimeter / b.zf) + b.line.R * psi_all[:, None]
     limit = BACKLASH_LIMIT_PITCH * 2.0 * math.pi / b.zf
 
@@ -428,8 +431,8 @@ class FirstContact:
 
 
 def first_contact(design: Design, steps: int = 360, cam: str = "assembled", start: float = 0.0,
-                  loaded_mm: float = 2.0 * CONTACT_MM, backlash: tuple[NDArray, NDArray] | None = None
-                  ) -> FirstContact:
+                  loaded_mm: float = 2.0 * CONTACT_MM, backlash: tuple[NDArray, NDArray] | None = None,
+                  mesh: str = MeshName.CIRCULAR) -> FirstContact:
     """Turn the printed output each way until a tooth touches, and measure the teeth there, per step.
 
     The angle is :func:`simulate`'s backlash search (conservative advancement);
@@ -438,14 +441,14 @@ def first_contact(design: Design, steps: int = 360, cam: str = "assembled", star
     than this from the ring get gap inf). ``backlash`` passes (ccw, cw) angles
     (rad) already found on the same line and bodies, e.g. by :func:`simulate`.
     """
-    b = bodies(design, cam)
+    b = bodies(design, cam, mesh)
     p = design.params
-    phi = start + mesh_period(design) * np.arange(steps) / steps
-    s = np.arange(b.zf) * (b.line.perimeter / b.zf) + b.line.R * (-phi[:, None] * p.zc / p.zf)
+    phi = start + mesh_period(design, mesh) * np.arange(steps) / steps
+    s = np.arange(b.zf) * (b.line.perimeter / b.zf) + b.line.R * (-phi[:, None] * b.zc / p.zf)
     limit = BACKLASH_LIMIT_PITCH * 2.0 * math.pi / b.zf
     ccw, cw = backlash if backlash is not None else _backlash(b, phi, s, limit)
     tooth_local = outlines.flex_tooth_local(design)
-    bore = outlines.printed_circular_outline(design)
+    bore = ring_bore(design, mesh, printed=True)
     r_bore = np.hypot(bore[:, 0], bore[:, 1])
     ring_tip, ring_root = float(r_bore.min()), float(r_bore.max())
     out: dict[str, dict[str, NDArray]] = {"gap": {}, "overlap_ratio": {}, "polar_deg": {}, "backlash_arcmin": {}}
@@ -472,7 +475,8 @@ def first_contact(design: Design, steps: int = 360, cam: str = "assembled", star
     return FirstContact(wg_angle=phi, **out)
 
 
-def printed_penetration(design: Design, steps: int = 360, cam: str = "assembled", start: float = 0.0) -> NDArray:
+def printed_penetration(design: Design, steps: int = 360, cam: str = "assembled", start: float = 0.0,
+                        mesh: str = MeshName.CIRCULAR) -> NDArray:
     """Per step, the deepest penetration (mm, 0 when clear) of the printed pair at zero output torque.
 
     The flex cells on the as-assembled line (on the printed cam, so with any
@@ -480,11 +484,11 @@ def printed_penetration(design: Design, steps: int = 360, cam: str = "assembled"
     rigid, output not turned: what a preload pushes into the ring beyond the printed
     clearances, which the bodies must then take elastically.
     """
-    b = bodies(design, cam)
+    b = bodies(design, cam, mesh)
     printed = dataclasses.replace(b, tooth=b.tooth_printed)
     p = design.params
-    phi = start + mesh_period(design) * np.arange(steps) / steps
-    s = np.arange(b.zf) * (b.line.perimeter / b.zf) + b.line.R * (-phi[:, None] * p.zc / p.zf)
+    phi = start + mesh_period(design, mesh) * np.arange(steps) / steps
+    s = np.arange(b.zf) * (b.line.perimeter / b.zf) + b.line.R * (-phi[:, None] * b.zc / p.zf)
     return np.concatenate([_nominal(printed, phi[lo:lo + _CHUNK], s[lo:lo + _CHUNK])["depth"].max(axis=1)
                            for lo in range(0, steps, _CHUNK)])
 
