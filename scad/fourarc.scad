@@ -1496,6 +1496,7 @@ function fourarc_layout(d) =
          cs_root = g("tooth") == "conjugate" ? fourarc_conjugate_root(d) : fourarc_tooth_high(fourarc_circular_space(d)),
          root_offset = fourarc_tooth_low(ft) - fourarc_cam_R0(cam), margin = root_offset - 0.5 * wall)
     assert(margin >= 0, _fa_root_message(fourarc_root_hint(d)))
+    assert(g("layout") != "pancake", "layout: the native library builds the cup layout only; build a pancake with `fourarc build`")
     let (cup = is_undef(g("cup_length")) ? 0.8 * g("df") : g("cup_length"),
          wall_out = min(R + 0.5 * wall, R + root_offset - 0.02),
          least = g("band_width") + _fa_band_chamfer(d, wall_out) + g("diaphragm") + 2)

@@ -116,3 +116,9 @@ def test_the_example_passes_the_fit_checks(capsys):
     assert main(["check", "--config", str(EXAMPLE)]) == 0
     out = capsys.readouterr().out
     assert "ok  flex_spline sits on circular_spline lip" in out and "ok  output_flange lip sits on flex_spline" in out
+
+
+def test_the_example_matches_its_golden_data():
+    from test_golden import test_example_matches_golden
+
+    test_example_matches_golden(EXAMPLE)  # tests/golden/pancake_30.json, `make golden`

@@ -80,7 +80,8 @@ def generated(root: Path = ROOT) -> dict[Path, str]:
 
     from fourarc.emit.fields import fields_module
 
-    configs = sorted((root / "examples").glob("*.toml"))
+    # the native library (presets, web controls, twin vectors) builds the cup layout only
+    configs = [c for c in sorted((root / "examples").glob("*.toml")) if 'layout = "pancake"' not in _read(c)]
     files = customizer.generated_files(root, _read(root / "scad" / "fourarc.scad"), configs)
     files[root / "README.md"] = readme_with_table(_read(root / "README.md"))
     files[root / "generator" / "fourarc" / "params" / "fields.py"] = fields_module()

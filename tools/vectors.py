@@ -198,7 +198,7 @@ def _derived(design: Design) -> dict[str, Any]:
     lay = drive.layout(design)
     out = lay.output
     r = design.results()
-    layout = {f.name: getattr(lay, f.name) for f in dataclasses.fields(lay) if f.name != "output"}
+    layout = {f.name: getattr(lay, f.name) for f in dataclasses.fields(lay) if f.name not in ("output", "pancake")}
     stack = {f.name: getattr(out, f.name) for f in dataclasses.fields(out) if f.name not in ("bearing", "race")}
     return {
         "layout": layout, "output_stack": stack,
