@@ -27,6 +27,11 @@ NO_NATIVE_TWIN = {
     # bearing width >= 7 + cover_thickness >= 2 + HUB_PROUD 3 = 12 mm of hub above the shoulder,
     # always more than THREAD_DEPTH 8: no input in the schema's ranges reaches it
     ("parts/output.py:output_flange", "cover_thickness"): "unreachable within the schema's ranges",
+    # the pancake layout (parts/pancake.py) has no native twin yet: fourarc_layout refuses layout = "pancake"
+    **{("parts/pancake.py:" + site, param): "the native library refuses the pancake layout as a whole"
+       for site, param in (("_check_bolts", "cover_bolts"), ("_prism", "housing_bolts"), ("pancake_stack", "band_width"),
+                           ("pancake_stack", "head_clearance"), ("pancake_stack", "output_bearing"),
+                           ("pancake_stack", "h"))},
 }
 
 

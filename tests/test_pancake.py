@@ -13,7 +13,7 @@ from fourarc.geometry.design import Design
 from fourarc.params.config import resolve
 from fourarc.parts import drive, pancake
 from fourarc.sim import check_mesh, simulate
-from stl import render_stl
+from stl import overhang_regions, render_stl
 from test_sim_cli import TOP
 
 EXAMPLE = ROOT / "examples" / "pancake_30.toml"
@@ -87,28 +87,37 @@ def test_simulate_gives_a_section_per_mesh_with_the_cups_keys_and_their_sum(caps
     assert last == [pytest.approx(11 / 12 * 360 / 62, abs=1e-6), pytest.approx(11 / 12 * 360 / 60, abs=1e-6)]
 
 
-def _assembled_height(design: Design, folder) -> float:
-    """Height of the assembly, mm: every part's rendered STL, placed as assembly.scad places it."""
+def _assembled(design: Design, folder) -> tuple[float, dict]:
+    """Height of the assembly (mm: every part's rendered STL placed as assembly.scad places it) and the meshes."""
     folder.mkdir()
     for name, text in generate_files(design, "x").items():
         (folder / name).write_text(text)
     where = drive.placements(design, drive.layout(design))
-    lo, hi = [], []
+    lo, hi, meshes = [], [], {}
     for name in drive.PART_NAMES:
-        z0, z1 = render_stl(folder / f"{name}.scad", folder).bounds[:, 2]
+        meshes[name] = render_stl(folder / f"{name}.scad", folder)
+        z0, z1 = meshes[name].bounds[:, 2]
         (_, _, dz), mirrored = where[name]
         z0, z1 = (-z1, -z0) if mirrored else (z0, z1)
         lo.append(z0 + dz)
         hi.append(z1 + dz)
-    return max(hi) - min(lo)
+    return max(hi) - min(lo), meshes
 
 
 def test_the_pancake_is_at_least_40_percent_shorter_than_the_same_design_as_a_cup(tmp_path):
-    flat = _assembled_height(_design(), tmp_path / "pancake")
-    cup = _assembled_height(_design(layout="cup"), tmp_path / "cup")
+    flat, meshes = _assembled(_design(), tmp_path / "pancake")
+    cup, _ = _assembled(_design(layout="cup"), tmp_path / "cup")
     assert flat <= 0.6 * cup
     # the top is the dynamic spline's load face, as the stack-up has it
-    assert flat == pytest.approx(drive.layout(_design()).pancake.z_dyn_top, abs=1e-3)
+    pc = drive.layout(_design()).pancake
+    assert flat == pytest.approx(pc.z_dyn_top, abs=1e-3)
+    # printed without supports, but for the race's groove in the dynamic spline (as the cup's race)
+    for name, mesh in meshes.items():
+        assert mesh.is_watertight, name
+        assert name == "output_flange" or not overhang_regions(mesh), name
+    defects = overhang_regions(meshes["output_flange"])
+    groove = (pc.z_dyn_top - pc.race.z_centre - pc.race.groove_r, pc.z_dyn_top - pc.race.z_centre + pc.race.groove_r)
+    assert defects and all(groove[0] <= d["z"] <= groove[1] for d in defects)  # upside down: z from the load face
 
 
 @pytest.mark.skipif(not os.environ.get("FOURARC_SLOW"), reason="renders and checks every part (FOURARC_SLOW=1)")

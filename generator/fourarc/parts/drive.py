@@ -116,7 +116,7 @@ def layout(design: Design) -> Layout:
                  cam_offset=cam_offset, housing_d=housing_d, housing_bolt_circle=housing_bolt_circle,
                  band_z=p.mount_thickness + p.head_clearance, bearing_width=bearing_width)
     if p.layout == DriveLayout.PANCAKE:  # its own output side and housing sizes (parts/pancake.py)
-        lay = pancake.layout(design, lay)
+        lay = pancake.layout(design, lay, hub_h)
         _check_plate_holes(design, lay.housing_d, lay.housing_bolt_circle)
         return lay
     out = output_stack(design, lay)

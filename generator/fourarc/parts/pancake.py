@@ -86,19 +86,20 @@ def retention(design: Design, lay) -> tuple[float, float]:
     return lip_r, tips - lip_r
 
 
-def pancake_stack(design: Design, lay) -> Pancake:
-    """Check a pancake design and compute its stack-up; ParamError naming the parameter otherwise."""
-    from .drive import MOTOR_SCREW_HEAD
+def pancake_stack(design: Design, lay, hub_h: float) -> Pancake:
+    """Check a pancake design and compute its stack-up; ParamError naming the parameter otherwise.
 
+    ``hub_h``: the wave generator's set-screw hub height over the cam (parts/drive.py hub_size), mm.
+    """
     p = design.params
     face = 0.5 * (p.band_width - AXIAL_GAP)
     if face < 3.0:
         raise ParamError("band_width", f"{p.band_width:g} mm leaves each ring {face:.2f} mm of teeth (needs 3)")
     lip_r, overlap = retention(design, lay)
     if overlap < 0.3:
-        raise ParamError("wall", f"the lips that hold the flex ring reach only {overlap:.2f} mm over its teeth "
+        raise ParamError("h", f"the lips that hold the flex ring reach only {overlap:.2f} mm over its teeth "
                          "(needs 0.3 mm): raise h or the flex addendum")
-    pocket_h = MOTOR_SCREW_HEAD + 0.5
+    pocket_h = limits.M3_HEAD[1] + 0.5  # the motor screws' heads, as drive.MOTOR_SCREW_HEAD
     if p.head_clearance - pocket_h < LIP_MIN:
         raise ParamError("head_clearance", f"{p.head_clearance:g} mm leaves the circular spline's lip over the "
                          f"motor screws' heads under {LIP_MIN:g} mm (needs {pocket_h + LIP_MIN:g} mm)")
@@ -109,7 +110,6 @@ def pancake_stack(design: Design, lay) -> Pancake:
     z_band_top = z_band + p.band_width
     z_cs_top = z_band + face
     z_dyn = z_cs_top + AXIAL_GAP
-    _, hub_h = _hub(p)
     # the load's face stands over the lip and over the cam's set-screw hub
     z_dyn_top = max(z_band_top + FLEX_PLAY + LIP_MIN, z_band_top + hub_h + AXIAL_GAP)
     ball, groove = p.ball_diameter, 0.5 * p.ball_diameter + p.race_clearance
@@ -156,12 +156,6 @@ def _check_bolts(p, circle: float) -> None:
                          f"apart on the {circle:.1f} mm circle (need {widest + limits.WEB_MM:g}); use fewer")
 
 
-def _hub(p) -> tuple[float, float]:
-    from .drive import hub_size
-
-    return hub_size(p)
-
-
 def output_stack(design: Design, lay, pc: Pancake) -> OutputStack:
     """The pancake's output side in the cup's record (what the screws, BOM and checks read)."""
     race = pc.race
@@ -172,10 +166,10 @@ def output_stack(design: Design, lay, pc: Pancake) -> OutputStack:
                        load_bolt_circle=pc.load_bolt_circle)
 
 
-def layout(design: Design, lay):
+def layout(design: Design, lay, hub_h: float):
     """The cup's :class:`~fourarc.parts.drive.Layout` sized for the pancake: the housing bolt circle and
     diameter from the race, the band at ``mount_thickness + head_clearance``, the output its race."""
-    pc = pancake_stack(design, lay)
+    pc = pancake_stack(design, lay, hub_h)
     bolt_circle = 2.0 * _bolt_radius(pc.race, design.params.housing_bolt_hole)
     _check_bolts(design.params, bolt_circle)
     lay = dataclasses.replace(lay, cup_length=design.params.band_width, housing_d=2.0 * pc.housing_r,
