@@ -67,6 +67,7 @@ _FOURARC_SCHEMA = [
     ["layer_height", "float", 0.2, 0.05, 0.6, [], undef],
     ["bed_size", "float", 256, 50, 2000, [], undef],
     ["band_width", "float", 10, 3, 60, [], undef],
+    ["layout", "choice", "cup", undef, undef, ["cup", "pancake"], undef],
     ["cup_length", "float", -1, 10, 800, [], -1],
     ["diaphragm", "float", 3, 1, 20, [], undef],
     ["centre_hole", "float", 10, 0, 300, [], undef],
@@ -1498,6 +1499,7 @@ function fourarc_layout(d) =
          cs_root = g("tooth") == "conjugate" ? fourarc_conjugate_root(d) : fourarc_tooth_high(fourarc_circular_space(d)),
          root_offset = fourarc_tooth_low(ft) - fourarc_cam_R0(cam), margin = root_offset - 0.5 * wall)
     assert(margin >= 0, _fa_root_message(fourarc_root_hint(d)))
+    assert(g("layout") != "pancake", "layout: the native library builds the cup layout only; build a pancake with `fourarc build`")
     let (cup = is_undef(g("cup_length")) ? 0.8 * g("df") : g("cup_length"),
          wall_out = min(R + 0.5 * wall, R + root_offset - 0.02),
          least = g("band_width") + _fa_band_chamfer(d, wall_out) + g("diaphragm") + 2, hub = fourarc_hub_size(d))
