@@ -216,3 +216,19 @@ def test_default_prints_cam_and_cage(tmp_path):
         (stl,) = (tmp_path / "stl").glob(f"*/{name}.stl")
         mesh = trimesh.load(stl, force="mesh")
         assert mesh.is_watertight and overhang_regions(mesh) == []
+
+
+@pytest.mark.parametrize("config", [None, "examples/pancake_30.toml"], ids=["cup", "pancake"])
+def test_assembly_steps_set_cage_and_balls_right_after_the_cam(config):
+    from fourarc import sequence
+
+    design = Design(resolve(config, {"bearing": "balls"}))
+    lay = drive.layout(design)
+    seq = sequence.steps(design, lay)
+    k = next(i for i, s in enumerate(seq) if "wave_generator" in s.moves)
+    cage = seq[k + 1]
+    assert cage.moves == ("ball_cage", "wave_balls") and cage.direction == 0  # set in by hand
+    assert f"{design.params.ball_count} × 5 mm steel balls" in cage.text
+    flex = next(i for i, s in enumerate(seq) if "flex_spline" in s.moves)
+    assert flex > k + 1  # the flex goes on over the balls
+    assert sequence.readme_steps(design, lay)[0].startswith("Print the 8 parts")

@@ -100,7 +100,7 @@ def wave_balls(design: Design, lay: drive.Layout, extra: float = 0.0) -> m3d.Man
     (round) cage's window angles, at the groove's height."""
     race = ball_parts.race_of(design)
     angles = 2.0 * math.pi * (np.arange(race.count) + 0.5) / race.count
-    z = lay.band_z + ball_parts.groove_z(design)
+    z = drive.wave_z(design, lay) + ball_parts.groove_z(design)
     spheres = [m3d.Manifold.sphere(0.5 * race.ball_d + extra, 48).translate([r * math.cos(a), r * math.sin(a), z])
                for r, a in zip(polar_radius(race.centre_path, angles), angles)]
     return m3d.Manifold.batch_boolean(spheres, m3d.OpType.Add)
@@ -283,6 +283,10 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
 
     placed = dict(bodies, **{role: m3d.Manifold.batch_boolean(parts, m3d.OpType.Add)
                              for role, parts in screw_solids.items()})
+    if p.bearing == "balls":  # set in by hand (sequence._with_balls); the flex then goes on over the balls
+        placed.update(ball_cage=place(manifold(*meshes["ball_cage"]), where["ball_cage"]),
+                      wave_balls=wave_balls(design, lay))
+        intended = intended | {frozenset({"flex_spline", "wave_balls"})}
     order = sequence.check_sequence(sequence.steps(design, lay), placed,
                                     sequence.allowed_pairs(design, lay, intended))
     for row in order.steps:

@@ -22,6 +22,7 @@ import manifold3d as m3d
 import numpy as np
 
 from .geometry.design import Design
+from .params.bearings import BALLS
 from .parts import bom, drive
 
 #: Overlap that counts as passing through, mm^3 (as the fit checks' collisions).
@@ -65,7 +66,7 @@ def steps(design: Design, lay: drive.Layout) -> tuple[Step, ...]:
     fix = (f"; tighten the M3x{drive.grub_length(p, bom.M3_LENGTHS)} grub screw in the hub on the cam's top face with a 1.5 mm hex key"
            if p.set_screw > 0 else "")
     if lay.pancake is not None:
-        return _pancake_steps(design, lay, screw, shaft, fix)
+        return _with_balls(design, _pancake_steps(design, lay, screw, shaft, fix))
     bearing = ("output_bearing_outer_ring", "output_bearing_inner_ring") if out.bearing else ()
     flange = (f"Output flange onto the diaphragm: {screw('output flange')} from inside the cup."
               if p.output_bolts > 0 else "Output flange onto the diaphragm.")
@@ -96,7 +97,19 @@ def steps(design: Design, lay: drive.Layout) -> tuple[Step, ...]:
         Step(f"Turn the motor shaft by hand: the output turns 1/{p.zf / (p.zc - p.zf):g} of a turn the other way.",
              (), 0),
     ]
-    return tuple(seq)
+    return _with_balls(design, tuple(seq))
+
+
+def _with_balls(design: Design, seq: tuple[Step, ...]) -> tuple[Step, ...]:
+    """The rolling wave generator's cage and balls go on right after the cam (bearing = balls): the
+    cage bends onto the ball path and each ball is set into its window by hand (direction 0)."""
+    p = design.params
+    if p.bearing != "balls":
+        return seq
+    k = next(i for i, s in enumerate(seq) if "wave_generator" in s.moves) + 1
+    cage = Step(f"Ball cage over the cam; set the {p.ball_count} × {BALLS[p.ball_size].what} one in each window, "
+                "on the cam's groove, and grease them.", ("ball_cage", "wave_balls"), 0)
+    return seq[:k] + (cage,) + seq[k:]
 
 
 def _pancake_steps(design: Design, lay: drive.Layout, screw, shaft: str, fix: str) -> tuple[Step, ...]:
@@ -136,7 +149,7 @@ def numbered(seq: Sequence[Step]) -> list[tuple[int, Step]]:
 
 def readme_steps(design: Design, lay: drive.Layout) -> list[str]:
     """The README's steps: printing first, then each step of :func:`steps` that has text."""
-    first = (f"Print the {len(drive.PART_NAMES)} parts (`make print`); tap the {design.params.tap_hole:g} mm "
+    first = (f"Print the {len(drive.part_names(design.params))} parts (`make print`); tap the {design.params.tap_hole:g} mm "
              "holes M3 (or let the screws form the thread).")
     return [first] + [s.text for _, s in numbered(steps(design, lay)) if s.text]
 

@@ -444,16 +444,27 @@ def build_parts(design: Design) -> tuple[Layout, tuple[csg.Part, ...]]:
     """Every printable part of a design, in :data:`PART_NAMES` order."""
     lay = layout(design)
     if lay.pancake is not None:
-        return lay, pancake.build_parts(design, lay, wave_generator, motor_mount)
-    parts = tuple(make(design, lay) for make in (wave_generator, flex_spline, circular_spline, motor_mount))
-    parts += tuple(make(design, lay, lay.output) for make in (housing, output_flange, end_cover))
+        parts = pancake.build_parts(design, lay, wave_generator, motor_mount)
+    else:
+        parts = tuple(make(design, lay) for make in (wave_generator, flex_spline, circular_spline, motor_mount))
+        parts += tuple(make(design, lay, lay.output) for make in (housing, output_flange, end_cover))
     return lay, parts + ((balls.ball_cage(design, lay),) if design.params.bearing == "balls" else ())
 
 
 def placements(design: Design, lay: Layout) -> dict[str, tuple[tuple[float, float, float], bool]]:
     """Where each print-oriented part sits in the assembly: (translation, mirrored in z first)."""
-    if lay.pancake is not None:
-        return pancake.placements(design, lay)
+    where = pancake.placements(design, lay) if lay.pancake is not None else _cup_placements(design, lay)
+    if design.params.bearing == "balls":  # the cage rides on the cam, either layout
+        where["ball_cage"] = ((0.0, 0.0, wave_z(design, lay) + balls.cage_z(design)), False)
+    return where
+
+
+def wave_z(design: Design, lay: Layout) -> float:
+    """Height of the wave generator's lower face in the assembly, mm."""
+    return lay.pancake.z_band if lay.pancake is not None else lay.band_z
+
+
+def _cup_placements(design: Design, lay: Layout) -> dict[str, tuple[tuple[float, float, float], bool]]:
     p = design.params
     out = lay.output
     return {
@@ -464,5 +475,4 @@ def placements(design: Design, lay: Layout) -> dict[str, tuple[tuple[float, floa
         "housing": ((0.0, 0.0, out.z_top), True),
         "output_flange": ((0.0, 0.0, out.z_diaphragm), False),
         "end_cover": ((0.0, 0.0, out.z_cover_top), True),  # both covers print upside down
-        **({"ball_cage": ((0.0, 0.0, lay.band_z + balls.cage_z(design)), False)} if p.bearing == "balls" else {}),
     }
