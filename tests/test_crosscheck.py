@@ -15,7 +15,7 @@ import pytest
 import shapely
 from shapely.geometry import Polygon as ShapelyPolygon
 
-from conftest import EXAMPLES, HEAVY_EXAMPLES, ROOT
+from conftest import EXAMPLES, HEAVY_EXAMPLES, PANCAKE_EXAMPLES, ROOT
 from fourarc import crosscheck
 from fourarc.build import summary_lines
 from fourarc.cli import main
@@ -79,6 +79,19 @@ def test_wave_generator_variants_agree(variant, tmp_path):
     # measure.predict counts the set-screw hole along its axis only (1e-5 off where it cuts a key slot)
     assert check.build123d_volume == pytest.approx(measure.predict(drive.build_parts(design)[1][0], 96).volume,
                                                    rel=1e-4)
+
+
+@pytest.mark.parametrize("path", PANCAKE_EXAMPLES, ids=[p.stem for p in PANCAKE_EXAMPLES])
+def test_pancake_parts_agree(path, tmp_path):
+    """The pancake's flex ring (every part with FOURARC_SLOW=1: the terraced race parts take 35-65 s each)."""
+    design = Design(resolve(path))
+    names = [p.name for p in drive.build_parts(design)[1]]
+    parts = names if os.environ.get("FOURARC_SLOW") else ["flex_spline"]
+    report = crosscheck.check_design(design, path.stem, tmp_path, only=parts)
+    assert [c.part for c in report.parts] == parts
+    for check in report.parts:
+        assert check.ok, (check.part, check.failures)
+        assert check.valid and check.bodies == 1 and check.openscad_watertight, check.part
 
 
 def test_ball_cam_and_cage_agree(tmp_path):

@@ -169,6 +169,36 @@ def prism_solid(prism: csg.Prism):
     return bd.Solid.extrude(face.translate((0.0, 0.0, prism.z0)), (0.0, 0.0, prism.z1 - prism.z0))
 
 
+def _stack_solid(layers: tuple[csg.Prism, ...]):
+    """A stack of prisms: the layers' outlines extruded and fused, then each hole cut once over the run
+    of consecutive layers that has it. The same solid as fusing outline-minus-holes layer by layer, but a
+    bore shared by fifty terraces (the pancake's toothed dynamic spline) is one cut, not fifty faces of
+    thousands of edges to fuse."""
+    bd = require_build123d()
+    if len(layers) == 1:
+        return prism_solid(layers[0])
+    solid = _fuse([prism_solid(csg.Prism(q.z0, q.z1, q.outline)) for q in layers], glue=True)
+    runs: dict[bytes, list[list]] = {}  # hole -> [[first layer, last layer, ring], ...]
+    for i, q in enumerate(layers):
+        for ring in q.holes:
+            key = np.round(np.asarray(ring, float), 9).tobytes()
+            spans = runs.setdefault(key, [])
+            if spans and spans[-1][1] == i - 1:
+                spans[-1][1] = i
+            else:
+                spans.append([i, i, ring])
+    for spans in runs.values():
+        for first, last, ring in spans:
+            z0, z1 = layers[first].z0, layers[last].z1
+            face = bd.Face(bd.Wire.make_polygon([(x, y, 0.0) for x, y in clean_points(ring)], close=True))
+            # a hair past the run's ends, so the cut leaves no skin where the hole meets the next layer's
+            tool = bd.Solid.extrude(face.translate((0.0, 0.0, z0 - 1e-4 * (first == 0))),
+                                    (0.0, 0.0, z1 - z0 + 1e-4 * ((first == 0) + (last == len(layers) - 1))))
+            found = solid.cut(tool).solids()
+            solid = found[0] if len(found) == 1 else bd.Compound(list(found))
+    return solid
+
+
 def loft_solid(prism: csg.Prism):
     """A lofted layer (the flex band's underside) as a solid of planar triangles with shared edges:
     the ruled side as :func:`fourarc.parts.mesh.loft_walls` pairs it (by polar angle), caps and hole
@@ -243,7 +273,9 @@ def part_solid(part: csg.Part, fn: int):
     elif isinstance(body, csg.Mesh):
         if not body.layers:
             raise UnsupportedNode(f"{part.name}: a Mesh without its prism layers cannot be rebuilt in build123d")
-        solid = _fuse([prism_solid(q) for q in body.layers], glue=any(q.top is not None for q in body.layers))
+        lofted = any(q.top is not None for q in body.layers)
+        solid = (_fuse([prism_solid(q) for q in body.layers], glue=True) if lofted
+                 else _stack_solid(body.layers))
     else:
         raise UnsupportedNode(f"{part.name}: cannot build a {type(body).__name__} body in build123d")
     cuts = body.cuts if isinstance(body, csg.Mesh) else ()  # holes the mesh already has, cut again here

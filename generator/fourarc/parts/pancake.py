@@ -258,7 +258,10 @@ def dynamic_spline(design: Design, lay) -> csg.Part:
     z_lip = pc.z_band_top + FLEX_PLAY - pc.z_dyn
     z_holes = h - pc.load_hole_depth
     outside = lambda z: race.groove_radius(z + pc.z_dyn, outer=False)  # noqa: E731
-    edges = sorted({0.0, min(z_lip, z_holes), max(z_lip, z_holes), h})
+    edges = sorted({0.0, z_lip, z_holes, h})
+    # the lip's top and the holes' bottom can coincide to rounding (5.2 and 5.2 + 9e-16 on the example):
+    # a layer that thin is no layer (build123d cannot extrude it)
+    edges = [e for k, e in enumerate(edges) if k == 0 or e - edges[k - 1] > 1e-9]
     layers: list[csg.Prism] = []
     for a, b in zip(edges, edges[1:]):
         mid = 0.5 * (a + b)
