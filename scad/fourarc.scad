@@ -1397,11 +1397,13 @@ function fourarc_flex_cell(d) =
 // Arguments:
 //   design = from fourarc_design()
 //   step = largest vertex movement between consecutive poses, mm.  Default: 0.05 (Python: 0.01; scallops within 1.5 um)
+//   zr = teeth of the ring being cut: the flex slides by psi = -phi Zr/Zf in its frame (undef: Zc; Zf: the
+//        pancake's dynamic spline, psi = -phi, lobe 90 degrees).  Default: undef
 // Example:
 //   echo(len(fourarc_conjugate_angles(fourarc_design())));
-function fourarc_conjugate_angles(d, step = _FA_CONJUGATE_STEP) =
+function fourarc_conjugate_angles(d, step = _FA_CONJUGATE_STEP, zr = undef) =
     assert(is_num(step) && step > 0, str("step: must be a positive length in mm, got ", step))
-    let (ctx = _fa_sweep_context(d), cell = fourarc_cell_polygon(fourarc_flex_cell(d)), lobe = 90 * _fa_ctx_zf(ctx) / _fa_ctx_zc(ctx),
+    let (ctx = _fa_sweep_context(d, zr), cell = fourarc_cell_polygon(fourarc_flex_cell(d)), lobe = 90 * _fa_ctx_zf(ctx) / _fa_ctx_zc(ctx),
          walk = [for (phi = 0; phi < lobe; phi = _fa_next_angle(ctx, cell, phi, step)) phi],
          scan = _fa_linspace(0, lobe, ceil(lobe / _FA_PEAK_SCAN_DEG) + 1),
          r = [for (phi = scan) _fa_reach(ctx, cell, phi)],
@@ -1428,14 +1430,15 @@ function fourarc_conjugate_angles(d, step = _FA_CONJUGATE_STEP) =
 // Arguments:
 //   design = from fourarc_design()
 //   step = as fourarc_conjugate_angles().  Default: 0.05
+//   zr = as fourarc_conjugate_angles().  Default: undef (Zc)
 // Example:
 //   fourarc_conjugate_space(fourarc_design());
-function fourarc_conjugate_space(d, step = _FA_CONJUGATE_STEP) =
-    let (ctx = _fa_sweep_context(d), cell = fourarc_flex_cell(d), phi = fourarc_conjugate_angles(d, step))
+function fourarc_conjugate_space(d, step = _FA_CONJUGATE_STEP, zr = undef) =
+    let (ctx = _fa_sweep_context(d, zr), cell = fourarc_flex_cell(d), phi = fourarc_conjugate_angles(d, step, zr))
     [[for (a = phi) _fa_pose(ctx, fourarc_cell_polygon(cell), a)], [for (a = phi) _fa_pose(ctx, fourarc_cell_cap(cell), a)]];
 
-module fourarc_conjugate_space(d, step = _FA_CONJUGATE_STEP) {
-    _fa_draw_sweep(fourarc_conjugate_space(d, step));
+module fourarc_conjugate_space(d, step = _FA_CONJUGATE_STEP, zr = undef) {
+    _fa_draw_sweep(fourarc_conjugate_space(d, step, zr));
 }
 
 // Function: fourarc_conjugate_root()
@@ -1445,11 +1448,12 @@ module fourarc_conjugate_space(d, step = _FA_CONJUGATE_STEP) {
 // Arguments:
 //   design = from fourarc_design()
 //   step = as fourarc_conjugate_angles().  Default: 0.05
+//   zr = as fourarc_conjugate_angles().  Default: undef (Zc)
 // Example:
 //   echo(fourarc_conjugate_root(fourarc_design()));
-function fourarc_conjugate_root(d, step = _FA_CONJUGATE_STEP) =
-    let (ctx = _fa_sweep_context(d), cell = fourarc_cell_polygon(fourarc_flex_cell(d)))
-    max([for (phi = fourarc_conjugate_angles(d, step)) _fa_reach(ctx, cell, phi)]);
+function fourarc_conjugate_root(d, step = _FA_CONJUGATE_STEP, zr = undef) =
+    let (ctx = _fa_sweep_context(d, zr), cell = fourarc_cell_polygon(fourarc_flex_cell(d)))
+    max([for (phi = fourarc_conjugate_angles(d, step, zr)) _fa_reach(ctx, cell, phi)]);
 
 // Module: fourarc_conjugate_bore()
 // Synopsis: The conjugate circular spline's nominal toothed bore: the tip disk and the swept space every 360/Zc.
@@ -1463,11 +1467,12 @@ function fourarc_conjugate_root(d, step = _FA_CONJUGATE_STEP) =
 // Arguments:
 //   design = from fourarc_design()
 //   step = as fourarc_conjugate_angles().  Default: 0.05
+//   zr = as fourarc_conjugate_angles(); the swept space repeats every 360/Zr.  Default: undef (Zc)
 // Example:
 //   difference() { circle(d = 120); fourarc_conjugate_bore(fourarc_design()); }
-module fourarc_conjugate_bore(d, step = _FA_CONJUGATE_STEP) {
-    zc = fourarc_get(d, "zc");
-    sweep = fourarc_conjugate_space(d, step);
+module fourarc_conjugate_bore(d, step = _FA_CONJUGATE_STEP, zr = undef) {
+    zc = is_undef(zr) ? fourarc_get(d, "zc") : zr;
+    sweep = fourarc_conjugate_space(d, step, zr);
     union() {
         circle(r = fourarc_conjugate_tip_radius(d), $fn = max(256, 16 * zc));
         for (k = [0 : zc - 1]) rotate(360 * k / zc) _fa_draw_sweep(sweep);
@@ -1499,7 +1504,6 @@ function fourarc_layout(d) =
          cs_root = g("tooth") == "conjugate" ? fourarc_conjugate_root(d) : fourarc_tooth_high(fourarc_circular_space(d)),
          root_offset = fourarc_tooth_low(ft) - fourarc_cam_R0(cam), margin = root_offset - 0.5 * wall)
     assert(margin >= 0, _fa_root_message(fourarc_root_hint(d)))
-    assert(g("layout") != "pancake", "layout: the native library builds the cup layout only; build a pancake with `fourarc build`")
     let (cup = is_undef(g("cup_length")) ? 0.8 * g("df") : g("cup_length"),
          wall_out = min(R + 0.5 * wall, R + root_offset - 0.02),
          least = g("band_width") + _fa_band_chamfer(d, wall_out) + g("diaphragm") + 2, hub = fourarc_hub_size(d))
@@ -1574,11 +1578,16 @@ function fourarc_layout(d) =
     assert(len(bad) == 0, len(bad) == 0 ? "" :
            str(bad[0][2], ": the ", bad[0][0], " screws' M3 heads (", _FA_M3_HEAD_D, " mm) sit on this ", g(bad[0][2]),
                " mm hole in the ", bad[0][1], "; use at most ", widest, " mm"))
+    // the pancake (Section: Pancake layout): its band, housing ring and load holes come first (fourarc_get takes the first)
+    let (pc = g("layout") == "pancake" ? fourarc_pancake_stack(d) : undef)
+    concat(is_undef(pc) ? [] :
+           [["cup_length", g("band_width")], ["housing_d", 2 * fourarc_get(pc, "housing_r")],
+            ["housing_bolt_circle", fourarc_get(pc, "housing_bolt_circle")], ["bolt_circle", fourarc_get(pc, "load_bolt_circle")]],
     [["cup_length", cup], ["wall_in", wall_in], ["wall_out", wall_out], ["bolt_circle", bolt_circle],
      ["cam_offset", t], ["housing_d", 2 * (root_cs + g("housing_wall"))],
      ["housing_bolt_circle", 2 * root_cs + g("housing_wall")],
      ["band_z", g("mount_thickness") + g("head_clearance")],
-     ["bearing_width", is_undef(bearing) ? 0 : fourarc_bearing_width(bearing)]];
+     ["bearing_width", is_undef(bearing) ? 0 : fourarc_bearing_width(bearing)]]);
 
 // Function: fourarc_rim_thickness()
 // Synopsis: What bends under the teeth, mm: from the wall's inner face to the tooth root, at least the wall.
@@ -1902,25 +1911,20 @@ module fourarc_drive(d, part = "all", explode = 0) {
                ": its CGAL union of every part takes over 15 minutes; preview it with F5, render each part alone, ",
                "or use OpenSCAD 2025 (the web configurator)"));
     for (w = fourarc_warnings(d)) echo(str("fourarc warning: ", w));
-    if (part == "wave_generator") fourarc_wave_generator(d);
-    else if (part == "flex_spline") fourarc_flex_spline(d);
-    else if (part == "circular_spline") fourarc_circular_spline(d);
-    else if (part == "motor_mount") fourarc_motor_mount(d);
-    else if (part == "housing") fourarc_housing(d);
-    else if (part == "output_flange") fourarc_output_flange(d);
-    else if (part == "end_cover") fourarc_end_cover(d);
-    else if (part == "ball_cage") fourarc_ball_cage(d);
-    else if (part == "assembly") fourarc_assembly(d, explode);
+    if (part == "assembly") {  // each layout its own (Section: Pancake layout)
+        if (fourarc_get(d, "layout") == "pancake") fourarc_pancake_assembly(d, explode); else fourarc_assembly(d, explode);
+    }
+    else if (part != "all") _fa_layout_part(d, part);
     else {
         gap = fourarc_get(fourarc_layout(d), "housing_d") + 5;
-        fourarc_motor_mount(d);
-        translate([gap, 0, 0]) fourarc_circular_spline(d);
-        translate([2 * gap, 0, 0]) fourarc_flex_spline(d);
-        translate([0, gap, 0]) fourarc_wave_generator(d);
-        translate([gap, gap, 0]) fourarc_housing(d);
-        translate([2 * gap, gap, 0]) fourarc_output_flange(d);
-        translate([0, 2 * gap, 0]) fourarc_end_cover(d);
-        if (fourarc_get(d, "bearing") == "balls") translate([gap, 2 * gap, 0]) fourarc_ball_cage(d);
+        _fa_layout_part(d, "motor_mount");
+        translate([gap, 0, 0]) _fa_layout_part(d, "circular_spline");
+        translate([2 * gap, 0, 0]) _fa_layout_part(d, "flex_spline");
+        translate([0, gap, 0]) _fa_layout_part(d, "wave_generator");
+        translate([gap, gap, 0]) _fa_layout_part(d, "housing");
+        translate([2 * gap, gap, 0]) _fa_layout_part(d, "output_flange");
+        translate([0, 2 * gap, 0]) _fa_layout_part(d, "end_cover");
+        if (fourarc_get(d, "bearing") == "balls") translate([gap, 2 * gap, 0]) _fa_layout_part(d, "ball_cage");
     }
 }
 
@@ -2135,23 +2139,25 @@ function _fa_balls_ok(d) =
 
 // the circular spline's bore as printed (2-D): flanks opened by flank_clearance, tips and roots by
 // tip_clearance, tips rounded (geometry/outlines.py printed_circular_outline); also the coupon rings'
-module _fa_printed_bore(d) {
+// dynamic = true: the pancake's dynamic spline, its conjugate bore on Zf teeth (outlines.printed_dynamic_outline)
+module _fa_printed_bore(d, dynamic = false) {
     fn = fourarc_get(d, "fn");
     c = fourarc_flank_clearance(d);
-    zc = fourarc_get(d, "zc");
-    radii = _fa_tip_root_radii(d);
+    zc = dynamic ? fourarc_get(d, "zf") : fourarc_get(d, "zc");
+    radii = dynamic ? _fa_conjugate_tip_root_radii(d) : _fa_tip_root_radii(d);
+    module nominal() if (dynamic) fourarc_conjugate_bore(d, zr = zc); else fourarc_circular_outline(d);
     offset(r = -fourarc_get(d, "tip_radius"), $fn = fn) offset(r = fourarc_get(d, "tip_radius"), $fn = fn)
         if (c[1] > c[0])  // tips and roots opened further, then the zone's step rounded (an opening)
             offset(r = fourarc_get(d, "tip_radius"), $fn = fn) offset(r = -fourarc_get(d, "tip_radius"), $fn = fn)
                 union() {
-                    offset(r = c[0], $fn = fn) fourarc_circular_outline(d);
+                    offset(r = c[0], $fn = fn) nominal();
                     polygon(_fa_zone_circle(radii[0] + c[1], zc));
                     difference() {
-                        offset(r = c[1], $fn = fn) fourarc_circular_outline(d);
+                        offset(r = c[1], $fn = fn) nominal();
                         polygon(_fa_zone_circle(radii[1] - _FA_ROOT_ZONE_MODULES * fourarc_design_mt(d), zc));
                     }
                 }
-        else offset(r = c[0], $fn = fn) fourarc_circular_outline(d);
+        else offset(r = c[0], $fn = fn) nominal();
 }
 
 _FA_PARTS = [["all"], ["wave_generator"], ["flex_spline"], ["circular_spline"], ["motor_mount"], ["housing"],
@@ -2186,10 +2192,12 @@ function _fa_reverse(v) = [for (i = [len(v) - 1 : -1 : 0]) v[i]];
 function _fa_zone_circle(r, zc) = [for (i = [0 : 4 * zc - 1]) r * [cos(90 * i / zc), sin(90 * i / zc)]];
 // the ring's nominal tip and root radii tip_clearance opens (outlines.tip_and_root_radii)
 function _fa_tip_root_radii(d) =
-    fourarc_get(d, "tooth") == "conjugate"
-        ? let (cam = fourarc_design_cam(d), ft = fourarc_flex_tooth(d), axis = fourarc_cam_E(cam))
-          [axis + fourarc_tooth_low(ft), axis + fourarc_tooth_high(ft)]
+    fourarc_get(d, "tooth") == "conjugate" ? _fa_conjugate_tip_root_radii(d)
         : let (cs = fourarc_circular_space(d)) [fourarc_tooth_low(cs), fourarc_tooth_high(cs)];
+// a conjugate ring's (the flex root land and tips at the long axis, either ring)
+function _fa_conjugate_tip_root_radii(d) =
+    let (cam = fourarc_design_cam(d), ft = fourarc_flex_tooth(d), axis = fourarc_cam_E(cam))
+    [axis + fourarc_tooth_low(ft), axis + fourarc_tooth_high(ft)];
 _FA_ROOT_ZONE_MODULES = 0.25;  // outlines.ROOT_ZONE_MODULES
 // the flex tooth form: `tooth`, or `flex_tooth` when the circular spline is conjugate (as the Python Design)
 function _fa_flex_form(d) = let (t = fourarc_get(d, "tooth")) t == "conjugate" ? fourarc_get(d, "flex_tooth") : t;
@@ -2331,10 +2339,12 @@ function _fa_disc_faces(i_out, n, rings, bolts, origin, pos = undef) =
 
 // -- conjugate sweep helpers
 // [cam, zc, zf, R] of a design, for the pose functions
-function _fa_sweep_context(d) =
-    let (cam = fourarc_design_cam(d)) [cam, fourarc_get(d, "zc"), fourarc_get(d, "zf"), 0.5 * (fourarc_cam_R0(cam) + fourarc_cam_R1(cam))];
+// zr: the teeth of the ring being cut (undef: Zc, the circular spline; Zf: the pancake's dynamic spline)
+function _fa_sweep_context(d, zr = undef) =
+    let (cam = fourarc_design_cam(d))
+    [cam, is_undef(zr) ? fourarc_get(d, "zc") : zr, fourarc_get(d, "zf"), 0.5 * (fourarc_cam_R0(cam) + fourarc_cam_R1(cam))];
 function _fa_ctx_cam(ctx) = ctx[0];
-function _fa_ctx_zc(ctx) = ctx[1];
+function _fa_ctx_zc(ctx) = ctx[1];  // the ring's teeth Zr (Zc, or Zf for the dynamic spline)
 function _fa_ctx_zf(ctx) = ctx[2];
 function _fa_ctx_R(ctx) = ctx[3];  // the neutral line's mean radius, mm
 
@@ -2437,6 +2447,308 @@ function _fa_check_rules(d) =
     let (c = fourarc_flank_clearance(d))
     assert(c[1] >= c[0], str("tip_clearance: ", c[1], " mm is below flank_clearance = ", c[0], " mm (the flank offset opens tips and roots by at least that much)"))
     d;
+
+
+// Section: Pancake layout
+//   layout = "pancake" (generator/fourarc/parts/pancake.py): a short flex ring, one band of teeth,
+//   between two internal rings side by side: the fixed circular spline (Zc teeth, on a lip over the
+//   motor screws' heads) and the dynamic spline (Zf teeth, the output; its bore is the flex teeth's
+//   envelope against a Zf ring, fourarc_conjugate_bore(d, zr = Zf)), which runs in a printed race of
+//   balls between a housing ring and the end cover.  The wave generator and the motor mount are the
+//   cup's.  Each part is a stack of prisms drawn as the output side's are (_fa_draw_stack);
+//   tests/test_native_pancake.py checks the volumes agree with the Python parts to 1e-4.
+
+_FA_PANCAKE_AXIAL_GAP = 0.5;  // between the circular spline's top and the dynamic spline's bottom, mm (pancake.AXIAL_GAP)
+_FA_PANCAKE_FLEX_PLAY = 0.2;  // axial play of the flex ring between the lips, mm (FLEX_PLAY)
+_FA_PANCAKE_LIP_GAP = 0.3;    // a lip's bore outside the wave generator's reach at the long axis, mm (LIP_GAP)
+_FA_PANCAKE_LIP_MIN = 1;      // least axial thickness of either lip, mm (LIP_MIN)
+_FA_PANCAKE_HEAD_ROOM = 0.5;  // radial room round a motor screw's head in its pocket, mm (HEAD_ROOM)
+_FA_MIN_ENGAGEMENT = 3;       // shortest thread a screw may have in plastic, mm (parts/output.py MIN_ENGAGEMENT)
+
+// Function: fourarc_pancake_stack()
+// Synopsis: The pancake's sizes and assembly heights: [[name, value], ...].
+// Usage:
+//   pc = fourarc_pancake_stack(design);
+//   z = fourarc_get(pc, "z_dyn");
+// Description:
+//   Keys: face (toothed face of each ring), lip_r (bore radius of both lips), pocket_h (the motor
+//   screws' head pockets), z_band, z_band_top, z_cs_top, z_dyn, z_dyn_top, z_cover_top (heights
+//   above the motor face), race ([ball, pitch_d, groove_r, z_centre, count]), housing_r,
+//   housing_bolt_circle, load_bolt_circle (the load's tapped holes in the dynamic spline's top),
+//   load_hole_depth; mm.  The rings' root is the deeper of the two conjugate sweeps (or the
+//   involute/cycloid space's root) opened by the larger clearance, as fourarc_layout().  Asserts,
+//   naming the parameter, as parts/pancake.py pancake_stack() and _check_bolts() raise.
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   echo(fourarc_pancake_stack(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]])));
+function fourarc_pancake_stack(d) =
+    let (g = function (k) fourarc_get(d, k), cam = fourarc_design_cam(d), c = max(fourarc_flank_clearance(d)),
+         face = 0.5 * (g("band_width") - _FA_PANCAKE_AXIAL_GAP),
+         lip_r = fourarc_cam_R0(cam) + fourarc_cam_E(cam) - 0.5 * g("wall") + _FA_PANCAKE_LIP_GAP,
+         conjugate = g("tooth") == "conjugate",
+         // the printed rings' tips and roots: the nominal ones opened by the larger clearance
+         cs_tip = conjugate ? fourarc_conjugate_tip_radius(d) : fourarc_tooth_low(fourarc_circular_space(d)),
+         tips = min(cs_tip, fourarc_conjugate_tip_radius(d)) + c,
+         root = max(conjugate ? fourarc_conjugate_root(d) : fourarc_tooth_high(fourarc_circular_space(d)),
+                    fourarc_conjugate_root(d, zr = g("zf"))) + c,
+         pocket_h = _FA_MOTOR_SCREW_HEAD + 0.5)
+    assert(face >= 3, str("band_width: ", g("band_width"), " mm leaves each ring ", _fa_fixed(face, 2), " mm of teeth (needs 3)"))
+    assert(tips - lip_r >= 0.3, str("h: the lips that hold the flex ring reach only ", _fa_fixed(tips - lip_r, 2),
+                                    " mm over its teeth (needs 0.3 mm): raise h or the flex addendum"))
+    assert(g("head_clearance") - pocket_h >= _FA_PANCAKE_LIP_MIN,
+           str("head_clearance: ", g("head_clearance"), " mm leaves the circular spline's lip over the motor screws' heads under ",
+               _FA_PANCAKE_LIP_MIN, " mm (needs ", pocket_h + _FA_PANCAKE_LIP_MIN, " mm)"))
+    assert(g("output_bearing") == "bb6",
+           "output_bearing: a pancake drive runs its dynamic spline in the printed race: set output_bearing = \"bb6\"")
+    let (z_band = g("mount_thickness") + g("head_clearance"), z_band_top = z_band + g("band_width"),
+         z_cs_top = z_band + face, z_dyn = z_cs_top + _FA_PANCAKE_AXIAL_GAP,
+         ball = g("ball_diameter"), groove = 0.5 * ball + g("race_clearance"),
+         // the load's face stands over the lip and the cam's set-screw hub, and holds the race's groove
+         z_dyn_top = max(z_band_top + _FA_PANCAKE_FLEX_PLAY + _FA_PANCAKE_LIP_MIN, z_band_top + fourarc_hub_size(d)[1] + _FA_PANCAKE_AXIAL_GAP,
+                         z_dyn + 2 * (_FA_RACE_LAND + groove)),
+         // the load's tapped holes between the teeth's roots and the groove's bottom, _FA_BOSS_WEB each side
+         load_r = root + _FA_BOSS_WEB + 0.5 * g("tap_hole"),
+         pitch_d = 2 * (load_r + 0.5 * g("tap_hole") + _FA_BOSS_WEB + groove),
+         race = [ball, pitch_d, groove, 0.5 * (z_dyn + z_dyn_top), floor(PI * pitch_d / (1.05 * ball))],
+         bolt_r = 0.5 * pitch_d + groove + _FA_BOSS_WEB + 0.5 * g("housing_bolt_hole"),
+         housing_r = bolt_r + 0.5 * g("housing_bolt_hole") + max(_FA_BOSS_WEB, 0.5 * g("housing_wall")),
+         depth = min(z_dyn_top - z_band_top - _FA_PANCAKE_FLEX_PLAY, z_dyn_top - z_dyn - 1),
+         // both screw sets share the housing ring's circle (_check_bolts)
+         centres = concat([for (k = [0 : g("housing_bolts") - 1]) let (a = 30 + 360 * k / g("housing_bolts")) bolt_r * [cos(a), sin(a)]],
+                          [for (k = [0 : g("cover_bolts") - 1]) let (a = _fa_pancake_cover_start(d) + 360 * k / g("cover_bolts"))
+                               bolt_r * [cos(a), sin(a)]]),
+         gap = min([for (i = [0 : len(centres) - 1], j = [0 : len(centres) - 1]) if (i != j) norm(centres[i] - centres[j])]),
+         widest = max(g("tap_hole"), g("housing_bolt_hole"), g("mount_bolt_hole")))
+    assert(depth >= _FA_MIN_ENGAGEMENT + 0.5,
+           str("band_width: the dynamic spline's top leaves the load's screws ", _fa_fixed(depth, 1), " mm of thread"))
+    assert(gap >= widest + _FA_HOLE_WEB,
+           str("cover_bolts: the housing and cover screws' ", widest, " mm holes come ", _fa_fixed(gap, 1), " mm apart on the ",
+               _fa_fixed(2 * bolt_r, 1), " mm circle (need ", widest + _FA_HOLE_WEB, "); use fewer"))
+    [["face", face], ["lip_r", lip_r], ["pocket_h", pocket_h], ["z_band", z_band], ["z_band_top", z_band_top],
+     ["z_cs_top", z_cs_top], ["z_dyn", z_dyn], ["z_dyn_top", z_dyn_top], ["race", race], ["housing_r", housing_r],
+     ["housing_bolt_circle", 2 * bolt_r], ["load_bolt_circle", 2 * load_r], ["load_hole_depth", depth],
+     ["z_cover_top", race[3] + max(g("cover_thickness"), groove + _FA_RACE_LAND)]];
+
+// the first end-cover screw's angle (deg): halfway between two housing screws (pancake.cover_bolt_start)
+function _fa_pancake_cover_start(d) = 30 + 180 / fourarc_get(d, "housing_bolts");
+
+// the pancake's housing-screw holes (tap or clearance `hole_d`) and cover-screw holes on the housing ring's circle
+function _fa_pancake_housing_holes(d, hole_d) =
+    _fa_ring_holes(fourarc_get(d, "housing_bolts"), fourarc_get(fourarc_layout(d), "housing_bolt_circle"), hole_d, 30);
+function _fa_pancake_cover_holes(d, hole_d) =
+    _fa_ring_holes(fourarc_get(d, "cover_bolts"), fourarc_get(fourarc_layout(d), "housing_bolt_circle"), hole_d,
+                   _fa_pancake_cover_start(d));
+
+// Module: fourarc_pancake_dynamic_bore()
+// Synopsis: The dynamic spline's printed bore (2-D): the flex teeth's envelope against a Zf ring, opened by the clearances.
+// Usage:
+//   fourarc_pancake_dynamic_bore(design);
+// Description:
+//   In the dynamic spline's frame the flex has no net rotation (psi = -phi): the conjugate sweep of
+//   fourarc_conjugate_bore() with Zr = Zf, its spaces every 360/Zf; then the circular spline's
+//   clearance convention (flank_clearance, tip_clearance, tip_radius) on Zf teeth
+//   (geometry/outlines.py printed_dynamic_outline).  The ring's material lies outside.
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   difference() { circle(d = 60); fourarc_pancake_dynamic_bore(fourarc_design()); }
+module fourarc_pancake_dynamic_bore(d) { _fa_printed_bore(d, dynamic = true); }
+
+// Function&Module: fourarc_pancake_flex_ring()
+// Synopsis: The pancake's flex ring: the toothed band alone, band_width tall, its bore the cam's perimeter.
+// Usage: As a module
+//   fourarc_pancake_flex_ring(design);
+// Usage: As a function
+//   layers = fourarc_pancake_flex_ring(design);  // [[z0, z1, outline, holes]]
+// Description:
+//   One prism (no wall below the teeth, no diaphragm: no chamfer, no overhang), printed on either
+//   end face.  Its bore's polygon is as long as its circle (the perimeter-matched cam, as the cup).
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   fourarc_pancake_flex_ring(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]));
+function fourarc_pancake_flex_ring(d) =
+    let (fn = fourarc_get(d, "fn"), wall_in = fourarc_get(fourarc_layout(d), "wall_in"))
+    [[0, fourarc_get(d, "band_width"), fourarc_flex_outline(d), [_fa_circle(2 * wall_in * (PI / fn) / sin(180 / fn), fn)]]];
+
+module fourarc_pancake_flex_ring(d) { _fa_draw_pancake_stack(d, fourarc_pancake_flex_ring(d)); }
+
+// Function&Module: fourarc_pancake_circular_spline()
+// Synopsis: The pancake's fixed Zc ring: pockets for the motor screws' heads, the flex ring's lower lip, the teeth.
+// Usage: As a module
+//   fourarc_pancake_circular_spline(design);
+// Usage: As a function
+//   layers = fourarc_pancake_circular_spline(design);  // [[z0, z1, outline, holes], ...]; "circular" is the printed bore
+// Description:
+//   Printed as assembled: the head pockets on the bed, bridged by the lip (bore lip_r), the teeth
+//   (face tall, the circular spline's printed bore, _fa_printed_bore()) on the lip; the housing
+//   screws' clearance holes through it all.
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   fourarc_pancake_circular_spline(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]));
+function fourarc_pancake_circular_spline(d) =
+    let (g = function (k) fourarc_get(d, k), lay = fourarc_layout(d), pc = fourarc_pancake_stack(d),
+         P = function (k) fourarc_get(pc, k), fn = g("fn"), outer = _fa_circle(fourarc_get(lay, "housing_d"), fn),
+         bolts = _fa_ring_holes(g("housing_bolts"), fourarc_get(lay, "housing_bolt_circle"), g("housing_bolt_hole"), 30),
+         lip = _fa_circle(2 * P("lip_r"), fn),
+         heads = _fa_ring_holes(4, _FA_NEMA17_BOLT_SQUARE * _FA_SQRT2, _FA_M3_HEAD_D + 2 * _FA_PANCAKE_HEAD_ROOM, 45))
+    [[0, P("pocket_h"), outer, concat([lip], heads, bolts)],
+     [P("pocket_h"), g("head_clearance"), outer, concat([lip], bolts)],
+     [g("head_clearance"), g("head_clearance") + P("face"), outer, concat(["circular"], bolts)]];
+
+module fourarc_pancake_circular_spline(d) { _fa_draw_pancake_stack(d, fourarc_pancake_circular_spline(d)); }
+
+// Function&Module: fourarc_pancake_dynamic_spline()
+// Synopsis: The dynamic spline, the output: Zf teeth, the flex ring's upper lip, the race's inner groove, the load's holes.
+// Usage: As a module
+//   fourarc_pancake_dynamic_spline(design);
+// Usage: As a function
+//   layers = fourarc_pancake_dynamic_spline(design);  // [[z0, z1, outline, holes], ...]; "dynamic" is the printed bore
+// Description:
+//   The function gives the prisms in assembly orientation (z from the dynamic spline's bottom):
+//   the teeth (fourarc_pancake_dynamic_bore()) up to FLEX_PLAY over the flex ring's top, the lip
+//   (bore lip_r) above, the load's tapped holes load_hole_depth deep in the top face, the outside
+//   the race's inner groove in 0.1 mm terraces.  The module prints it upside down (the load's
+//   face on the bed).  Part name "output_flange".
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   fourarc_pancake_dynamic_spline(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]));
+function fourarc_pancake_dynamic_spline(d) =
+    let (g = function (k) fourarc_get(d, k), pc = fourarc_pancake_stack(d), P = function (k) fourarc_get(pc, k),
+         fn = g("fn"), race = P("race"), z0 = P("z_dyn"), h = P("z_dyn_top") - z0,
+         z_lip = P("z_band_top") + _FA_PANCAKE_FLEX_PLAY - z0, z_holes = h - P("load_hole_depth"),
+         lip = _fa_circle(2 * P("lip_r"), fn),
+         loads = _fa_ring_holes(g("output_bolts"), P("load_bolt_circle"), g("tap_hole"), 0),
+         // z_lip and z_holes agree to rounding when the lip is as deep as the holes: one edge, no sliver layer
+         cuts = _fa_sort([0, min(z_lip, z_holes), max(z_lip, z_holes), h]),
+         edges = [for (i = [0 : 3]) if (i == 0 || cuts[i] - cuts[i - 1] > 1e-9) cuts[i]],
+         outside = function (z) _fa_race_radius(race, z + z0, false))
+    [for (i = [0 : len(edges) - 2])
+        let (mid = 0.5 * (edges[i] + edges[i + 1]), holes = concat([mid < z_lip ? "dynamic" : lip], mid > z_holes ? loads : []))
+        each _fa_terraces(edges[i], edges[i + 1], outside, fn, undef, holes, true)];
+
+module fourarc_pancake_dynamic_spline(d) { _fa_draw_pancake_stack(d, fourarc_pancake_dynamic_spline(d), upside_down = true); }
+
+// Function&Module: fourarc_pancake_housing()
+// Synopsis: The pancake's housing ring: the race's outer groove, lower half; both screw sets tap into it.
+// Usage: As a module
+//   fourarc_pancake_housing(design);
+// Usage: As a function
+//   layers = fourarc_pancake_housing(design);  // [[z0, z1, outline, holes], ...]
+// Description:
+//   From the circular spline's top to the balls' plane, its bore the outer groove in 0.1 mm
+//   terraces (it only widens upward: printed as assembled, nothing overhangs); the housing screws
+//   (from under the motor mount) and the end cover's screws tap into it between each other.
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   fourarc_pancake_housing(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]));
+function fourarc_pancake_housing(d) =
+    let (pc = fourarc_pancake_stack(d), P = function (k) fourarc_get(pc, k), fn = fourarc_get(d, "fn"),
+         race = P("race"), z0 = P("z_cs_top"), tap = fourarc_get(d, "tap_hole"))
+    _fa_terraces(0, fourarc_race_z_centre(race) - z0, function (z) _fa_race_radius(race, z + z0, true), fn,
+                 _fa_circle(2 * P("housing_r"), fn), concat(_fa_pancake_housing_holes(d, tap), _fa_pancake_cover_holes(d, tap)),
+                 false);
+
+module fourarc_pancake_housing(d) { _fa_draw_pancake_stack(d, fourarc_pancake_housing(d)); }
+
+// Function&Module: fourarc_pancake_end_cover()
+// Synopsis: The pancake's end cover: the race's outer groove, upper half, with clearance holes for its screws.
+// Usage: As a module
+//   fourarc_pancake_end_cover(design);
+// Usage: As a function
+//   layers = fourarc_pancake_end_cover(design);  // [[z0, z1, outline, holes], ...]
+// Description:
+//   From the balls' plane up to z_cover_top in 0.1 mm terraces (assembly orientation); the module
+//   prints it upside down, its top (where the screws' heads sit) on the bed.
+// Arguments:
+//   design = from fourarc_design()
+// Example:
+//   fourarc_pancake_end_cover(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]));
+function fourarc_pancake_end_cover(d) =
+    let (pc = fourarc_pancake_stack(d), P = function (k) fourarc_get(pc, k), fn = fourarc_get(d, "fn"),
+         race = P("race"), z0 = fourarc_race_z_centre(race))
+    _fa_terraces(0, P("z_cover_top") - z0, function (z) _fa_race_radius(race, z + z0, true), fn,
+                 _fa_circle(2 * P("housing_r"), fn), _fa_pancake_cover_holes(d, fourarc_get(d, "housing_bolt_hole")), false);
+
+module fourarc_pancake_end_cover(d) { _fa_draw_pancake_stack(d, fourarc_pancake_end_cover(d), upside_down = true); }
+
+// Module: fourarc_pancake_assembly()
+// Synopsis: The pancake's parts in place, coloured, pulled apart along z by `explode` (preview, not for printing).
+// Usage:
+//   fourarc_pancake_assembly(design, [explode]);
+// Description:
+//   As parts/pancake.py placements(): the dynamic spline and the end cover are printed upside down.
+// Arguments:
+//   design = from fourarc_design()
+//   explode = distance the parts are pulled apart along the axis, mm.  Default: 0
+// Example:
+//   fourarc_pancake_assembly(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]), 15);
+module fourarc_pancake_assembly(d, explode = 0) {
+    pc = fourarc_pancake_stack(d);
+    P = function (k) fourarc_get(pc, k);
+    color("dimgray") fourarc_motor_mount(d);
+    color("steelblue") translate([0, 0, fourarc_get(d, "mount_thickness") + explode]) fourarc_pancake_circular_spline(d);
+    color("silver") translate([0, 0, P("z_band") + 2 * explode]) fourarc_wave_generator(d);
+    color("orange") translate([0, 0, P("z_band") + 3 * explode]) fourarc_pancake_flex_ring(d);
+    color("lightsteelblue") translate([0, 0, P("z_cs_top") + 4 * explode]) fourarc_pancake_housing(d);
+    color("tomato") translate([0, 0, P("z_dyn_top") + 5 * explode]) mirror([0, 0, 1]) fourarc_pancake_dynamic_spline(d);
+    color("lightsteelblue") translate([0, 0, P("z_cover_top") + 6 * explode]) mirror([0, 0, 1]) fourarc_pancake_end_cover(d);
+    if (fourarc_get(d, "bearing") == "balls")
+        color("khaki") translate([0, 0, P("z_band") + 0.5 * fourarc_get(d, "band_width") - fourarc_ball_cage_size(d)[3] + 2 * explode])
+            fourarc_ball_cage(d);
+}
+
+// one printable part of either layout by name (fourarc_drive)
+module _fa_layout_part(d, part) {
+    pancake = fourarc_get(d, "layout") == "pancake";
+    if (part == "wave_generator") fourarc_wave_generator(d);
+    else if (part == "motor_mount") fourarc_motor_mount(d);
+    else if (part == "ball_cage") fourarc_ball_cage(d);
+    else if (pancake) {
+        if (part == "flex_spline") fourarc_pancake_flex_ring(d);
+        else if (part == "circular_spline") fourarc_pancake_circular_spline(d);
+        else if (part == "housing") fourarc_pancake_housing(d);
+        else if (part == "output_flange") fourarc_pancake_dynamic_spline(d);
+        else if (part == "end_cover") fourarc_pancake_end_cover(d);
+    }
+    else if (part == "flex_spline") fourarc_flex_spline(d);
+    else if (part == "circular_spline") fourarc_circular_spline(d);
+    else if (part == "housing") fourarc_housing(d);
+    else if (part == "output_flange") fourarc_output_flange(d);
+    else if (part == "end_cover") fourarc_end_cover(d);
+}
+
+// a pancake prism stack as linear_extrudes, as _fa_draw_stack; a hole "circular" or "dynamic" is that ring's printed
+// bore: cut in 2-D in a single layer, or, over several (the dynamic spline's terraces), once in 3-D through those
+// layers (one 2-D bore instead of one per terrace; the cut reaches 1 mm past them, so no face is coplanar)
+module _fa_draw_pancake_stack(d, layers, upside_down = false) {
+    top = layers[len(layers) - 1][1];
+    bored = function (q) len([for (h = fourarc_layer_holes(q)) if (is_string(h)) h]) > 0;
+    runs = [for (q = layers) if (bored(q)) q];
+    once = len(runs) > 1;
+    module bore(h) { if (h == "circular") _fa_printed_bore(d); else fourarc_pancake_dynamic_bore(d); }
+    module prism(q, cut)
+        translate([0, 0, fourarc_layer_z0(q)])
+            linear_extrude(height = fourarc_layer_z1(q) - fourarc_layer_z0(q), convexity = 10)
+                difference() {
+                    polygon(fourarc_layer_outline(q));
+                    for (h = fourarc_layer_holes(q)) if (!is_string(h)) polygon(h); else if (cut) bore(h);
+                }
+    module stack() {
+        for (q = layers) if (!once || !bored(q)) prism(q, true);
+        if (once) difference() {
+            for (q = runs) prism(q, false);
+            let (z0 = min([for (q = runs) fourarc_layer_z0(q)]) - 1, z1 = max([for (q = runs) fourarc_layer_z1(q)]) + 1)
+                translate([0, 0, z0]) linear_extrude(height = z1 - z0, convexity = 10)
+                    bore([for (h = fourarc_layer_holes(runs[0])) if (is_string(h)) h][0]);
+        }
+    }
+    if (upside_down) translate([0, 0, top]) mirror([0, 0, 1]) stack(); else stack();
+}
 
 
 // Section: The output side (housing, output flange, end cover)
