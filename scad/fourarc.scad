@@ -2481,7 +2481,7 @@ _FA_MIN_ENGAGEMENT = 3;       // shortest thread a screw may have in plastic, mm
 // Arguments:
 //   design = from fourarc_design()
 // Example:
-//   echo(fourarc_pancake_stack(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]])));
+//   echo(fourarc_pancake_stack(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"], ["head_clearance", 4.5]])));
 function fourarc_pancake_stack(d) =
     let (g = function (k) fourarc_get(d, k), cam = fourarc_design_cam(d), c = max(fourarc_flank_clearance(d)),
          face = 0.5 * (g("band_width") - _FA_PANCAKE_AXIAL_GAP),
@@ -2567,7 +2567,7 @@ module fourarc_pancake_dynamic_bore(d) { _fa_printed_bore(d, dynamic = true); }
 // Arguments:
 //   design = from fourarc_design()
 // Example:
-//   fourarc_pancake_flex_ring(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]));
+//   fourarc_pancake_flex_ring(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"], ["head_clearance", 4.5]]));
 function fourarc_pancake_flex_ring(d) =
     let (fn = fourarc_get(d, "fn"), wall_in = fourarc_get(fourarc_layout(d), "wall_in"))
     [[0, fourarc_get(d, "band_width"), fourarc_flex_outline(d), [_fa_circle(2 * wall_in * (PI / fn) / sin(180 / fn), fn)]]];
@@ -2587,7 +2587,7 @@ module fourarc_pancake_flex_ring(d) { _fa_draw_pancake_stack(d, fourarc_pancake_
 // Arguments:
 //   design = from fourarc_design()
 // Example:
-//   fourarc_pancake_circular_spline(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]));
+//   fourarc_pancake_circular_spline(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"], ["head_clearance", 4.5]]));
 function fourarc_pancake_circular_spline(d) =
     let (g = function (k) fourarc_get(d, k), lay = fourarc_layout(d), pc = fourarc_pancake_stack(d),
          P = function (k) fourarc_get(pc, k), fn = g("fn"), outer = _fa_circle(fourarc_get(lay, "housing_d"), fn),
@@ -2615,7 +2615,7 @@ module fourarc_pancake_circular_spline(d) { _fa_draw_pancake_stack(d, fourarc_pa
 // Arguments:
 //   design = from fourarc_design()
 // Example:
-//   fourarc_pancake_dynamic_spline(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]));
+//   fourarc_pancake_dynamic_spline(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"], ["head_clearance", 4.5]]));
 function fourarc_pancake_dynamic_spline(d) =
     let (g = function (k) fourarc_get(d, k), pc = fourarc_pancake_stack(d), P = function (k) fourarc_get(pc, k),
          fn = g("fn"), race = P("race"), z0 = P("z_dyn"), h = P("z_dyn_top") - z0,
@@ -2645,7 +2645,7 @@ module fourarc_pancake_dynamic_spline(d) { _fa_draw_pancake_stack(d, fourarc_pan
 // Arguments:
 //   design = from fourarc_design()
 // Example:
-//   fourarc_pancake_housing(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]));
+//   fourarc_pancake_housing(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"], ["head_clearance", 4.5]]));
 function fourarc_pancake_housing(d) =
     let (pc = fourarc_pancake_stack(d), P = function (k) fourarc_get(pc, k), fn = fourarc_get(d, "fn"),
          race = P("race"), z0 = P("z_cs_top"), tap = fourarc_get(d, "tap_hole"))
@@ -2667,7 +2667,7 @@ module fourarc_pancake_housing(d) { _fa_draw_pancake_stack(d, fourarc_pancake_ho
 // Arguments:
 //   design = from fourarc_design()
 // Example:
-//   fourarc_pancake_end_cover(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]));
+//   fourarc_pancake_end_cover(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"], ["head_clearance", 4.5]]));
 function fourarc_pancake_end_cover(d) =
     let (pc = fourarc_pancake_stack(d), P = function (k) fourarc_get(pc, k), fn = fourarc_get(d, "fn"),
          race = P("race"), z0 = fourarc_race_z_centre(race))
@@ -2686,7 +2686,7 @@ module fourarc_pancake_end_cover(d) { _fa_draw_pancake_stack(d, fourarc_pancake_
 //   design = from fourarc_design()
 //   explode = distance the parts are pulled apart along the axis, mm.  Default: 0
 // Example:
-//   fourarc_pancake_assembly(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"]]), 15);
+//   fourarc_pancake_assembly(fourarc_design([["layout", "pancake"], ["output_bearing", "bb6"], ["head_clearance", 4.5]]), 15);
 module fourarc_pancake_assembly(d, explode = 0) {
     pc = fourarc_pancake_stack(d);
     P = function (k) fourarc_get(pc, k);

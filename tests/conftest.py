@@ -8,9 +8,8 @@ from hypothesis import HealthCheck, settings
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((ROOT / "examples").glob("*.toml"))
-#: The pancake layout has no native twin yet: its examples run in tests/test_pancake*.py, not per example.
+#: The pancake layout's examples (in EXAMPLES too: the native library draws them, tests/test_native_pancake.py).
 PANCAKE_EXAMPLES = [p for p in EXAMPLES if 'layout = "pancake"' in p.read_text()]
-EXAMPLES = [p for p in EXAMPLES if p not in PANCAKE_EXAMPLES]
 #: The examples a heavy per-example test runs by default: the default design alone, every example
 #: with FOURARC_SLOW=1 (the other examples still run through the lighter per-example tests).
 HEAVY_EXAMPLES = EXAMPLES if os.environ.get("FOURARC_SLOW") else [p for p in EXAMPLES if p.stem == "robot_joint_40"]

@@ -11,7 +11,7 @@ import sys
 
 import pytest
 import trimesh
-from conftest import EXAMPLES
+from conftest import EXAMPLES, PANCAKE_EXAMPLES
 from native_driver import ENTRY, PRESETS, ROOT, VECTORS
 
 from fourarc.emit import customizer
@@ -63,7 +63,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess:
 
 def test_preset_renders_headless_via_cli(tmp_path):
     """`fourarc scad render` applies the preset with -p/-P: the flex spline is that example's, not the default."""
-    name = next(p.stem for p in EXAMPLES if p.stem != DEFAULT_DESIGN)
+    name = next(p.stem for p in EXAMPLES if p.stem != DEFAULT_DESIGN and p not in PANCAKE_EXAMPLES)  # a cup's flex
     out = tmp_path / "flex.stl"
     proc = _cli("render", "--preset", name, "--part", "flex_spline", "-o", str(out))
     assert proc.returncode == 0, proc.stderr[-800:]

@@ -27,12 +27,22 @@ NO_NATIVE_TWIN = {
     # bearing width >= 7 + cover_thickness >= 2 + HUB_PROUD 3 = 12 mm of hub above the shoulder,
     # always more than THREAD_DEPTH 8: no input in the schema's ranges reaches it
     ("parts/output.py:output_flange", "cover_thickness"): "unreachable within the schema's ranges",
-    # the pancake layout (parts/pancake.py) has no native twin yet: fourarc_layout refuses layout = "pancake"
-    **{("parts/pancake.py:" + site, param): "the native library refuses the pancake layout as a whole"
-       for site, param in (("_check_bolts", "cover_bolts"), ("_prism", "housing_bolts"), ("pancake_stack", "band_width"),
-                           ("pancake_stack", "head_clearance"), ("pancake_stack", "output_bearing"),
-                           ("pancake_stack", "h"))},
+    # a pancake layer split by its holes: shapely sees it, OpenSCAD's 2-D booleans cannot be asked
+    ("parts/pancake.py:_prism", "housing_bolts"): "the native library cannot count a region's pieces",
+    # the lips reach 0.72 mm over pancake_30's teeth; no addendum, wall or h tried (h 0.7-0.9, addendum_flex
+    # 0.2-0.4, wall 0.4) gets them under 0.3 mm before another check refuses: fourarc_pancake_stack asserts it
+    ("parts/pancake.py:pancake_stack", "h"): "no input found that reaches it",
 }
+
+#: The pancake layout's refusals (parts/pancake.py), on examples/pancake_30.toml: (overrides, param, site).
+#: Not in the twin vectors (tools/generate.py keeps the pancake out of them), so checked here on both sides.
+PANCAKE_REFUSALS = [
+    ({"band_width": 6.0}, "band_width", "parts/pancake.py:pancake_stack"),        # each ring under 3 mm of teeth
+    ({"set_screw": 0.0}, "band_width", "parts/pancake.py:pancake_stack"),         # the load's holes too shallow
+    ({"head_clearance": 4.0}, "head_clearance", "parts/pancake.py:pancake_stack"),
+    ({"output_bearing": "auto"}, "output_bearing", "parts/pancake.py:pancake_stack"),
+    ({"cover_bolts": 12}, "cover_bolts", "parts/pancake.py:_check_bolts"),
+]
 
 
 def _vectors() -> dict:
@@ -88,6 +98,29 @@ def test_h_refusal_is_worded_as_python(native):
         assert _assert_message(out) == case["message"], (case["values"], _assert_message(out))
 
 
+@pytest.mark.parametrize("overrides,param,site", PANCAKE_REFUSALS, ids=[f"{p}-{next(iter(o))}" for o, p, _ in PANCAKE_REFUSALS])
+def test_native_refuses_what_python_refuses_in_a_pancake(tmp_path, overrides, param, site):
+    """Python's ParamError and the native assert name the same parameter, with the same message."""
+    from fourarc.geometry.design import Design
+    from fourarc.params.config import resolve
+    from fourarc.params.schema import ParamError
+    from fourarc.parts import drive
+
+    config = ROOT / "examples" / "pancake_30.toml"
+    with pytest.raises(ParamError) as raised:
+        drive.layout(Design(resolve(config, overrides)))
+    assert raised.value.param == param
+    values = {k: v for k, v in resolve(config, overrides).as_dict().items() if v is not None}
+    scad = tmp_path / "pancake.scad"
+    scad.write_text(_driver(values).replace("out = fourarc_output_stack(d, lay);\n", "out = [];\n").replace(
+        "fourarc_housing(d), fourarc_output_flange(d), fourarc_end_cover(d)",
+        "fourarc_pancake_housing(d), fourarc_pancake_dynamic_spline(d), fourarc_pancake_end_cover(d)"), encoding="utf-8")
+    echo = tmp_path / "pancake.echo"
+    proc = run(["-o", str(echo.resolve()), str(scad.resolve())], timeout=300)
+    message = _assert_message(proc.stderr + (echo.read_text(encoding="utf-8") if echo.exists() else ""))
+    assert message == str(raised.value).strip('"'), (overrides, message)  # _assert_message drops the quotes
+
+
 def _raise_sites() -> set[tuple[str, str | None]]:
     """(file:function, the parameter named or None when it is not a literal) of each raise ParamError in parts/."""
     sites = set()
@@ -113,6 +146,7 @@ def test_every_parts_refusal_has_a_native_twin():
     # a raise naming a parameter it computes (one check over several holes) is covered by the
     # vectors at that site, one per parameter it can name
     covered |= {(c["site"], None) for c in refusals}
+    covered |= {(site, param) for _, param, site in PANCAKE_REFUSALS}
     missing = sorted(s for s in sites if s not in covered and s not in NO_NATIVE_TWIN)
     assert not missing, f"ParamErrors in parts/ with no refusal vector (add one to tools/vectors.py REFUSALS " \
                         f"and an assert to scad/fourarc.scad): {missing}"

@@ -80,12 +80,15 @@ def generated(root: Path = ROOT) -> dict[Path, str]:
 
     from fourarc.emit.fields import fields_module
 
-    # the native library (presets, web controls, twin vectors) builds the cup layout only
-    configs = [c for c in sorted((root / "examples").glob("*.toml")) if 'layout = "pancake"' not in _read(c)]
+    # every example's preset and web controls, the pancake layout too (the native library draws both); the twin
+    # vectors hold the cup designs only: parts/pancake.py sizes the race from its printed bores' vertices
+    # (shapely offsets), the native twin from the nominal roots plus clearance, 1e-7 apart (the vectors ask 1e-9)
+    configs = sorted((root / "examples").glob("*.toml"))
+    cups = [c for c in configs if 'layout = "pancake"' not in _read(c)]
     files = customizer.generated_files(root, _read(root / "scad" / "fourarc.scad"), configs)
     files[root / "README.md"] = readme_with_table(_read(root / "README.md"))
     files[root / "generator" / "fourarc" / "params" / "fields.py"] = fields_module()
-    files[root / "tests" / "vectors" / VECTORS_NAME] = vectors_json(configs)
+    files[root / "tests" / "vectors" / VECTORS_NAME] = vectors_json(cups)
     return files
 
 
