@@ -8,8 +8,12 @@ from hypothesis import HealthCheck, settings
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((ROOT / "examples").glob("*.toml"))
-#: The pancake layout's examples (in EXAMPLES too: the native library draws them, tests/test_native_pancake.py).
+#: The pancake layout's examples: presets of the native library (tests/test_native_pancake.py compares its parts),
+#: but kept out of the per-example tests, which check cup parts (test_check_fits' BOM expects an output flange's
+#: screws, test_as_printed's tooth corners): PRESET_EXAMPLES is every example, one preset each.
 PANCAKE_EXAMPLES = [p for p in EXAMPLES if 'layout = "pancake"' in p.read_text()]
+PRESET_EXAMPLES = EXAMPLES
+EXAMPLES = [p for p in EXAMPLES if p not in PANCAKE_EXAMPLES]
 #: The examples a heavy per-example test runs by default: the default design alone, every example
 #: with FOURARC_SLOW=1 (the other examples still run through the lighter per-example tests).
 HEAVY_EXAMPLES = EXAMPLES if os.environ.get("FOURARC_SLOW") else [p for p in EXAMPLES if p.stem == "robot_joint_40"]

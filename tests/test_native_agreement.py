@@ -160,9 +160,9 @@ def _limit(key: str) -> float:
 
 
 def test_vectors_cover_every_example_and_the_extra_cams(vectors):
-    from conftest import EXAMPLES, PANCAKE_EXAMPLES  # the pancake: tests/test_native_pancake.py (tools/generate.py)
+    from conftest import EXAMPLES
 
-    assert sorted(c["name"] for c in vectors["designs"]) == sorted(p.stem for p in EXAMPLES if p not in PANCAKE_EXAMPLES)
+    assert sorted(c["name"] for c in vectors["designs"]) == sorted(p.stem for p in EXAMPLES)
     assert len(vectors["cams"]) >= 4
     forms = {c["values"]["tooth"] for c in vectors["designs"]}
     assert {"involute", "cycloid"} <= forms

@@ -11,7 +11,7 @@ import sys
 
 import pytest
 import trimesh
-from conftest import EXAMPLES, PANCAKE_EXAMPLES
+from conftest import EXAMPLES, PRESET_EXAMPLES
 from native_driver import ENTRY, PRESETS, ROOT, VECTORS
 
 from fourarc.emit import customizer
@@ -40,8 +40,8 @@ def test_presets_are_the_examples():
     data = json.loads(PRESETS.read_text(encoding="utf-8"))
     assert data["fileFormatVersion"] == "1"
     sets = data["parameterSets"]
-    assert sorted(sets) == sorted(p.stem for p in EXAMPLES)
-    for config in EXAMPLES:
+    assert sorted(sets) == sorted(p.stem for p in PRESET_EXAMPLES)
+    for config in PRESET_EXAMPLES:
         values = resolve(config).as_dict()
         preset = sets[config.stem]
         assert "part" not in preset  # a preset's part would override -D part=... (checked on 2021.01)
@@ -63,7 +63,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess:
 
 def test_preset_renders_headless_via_cli(tmp_path):
     """`fourarc scad render` applies the preset with -p/-P: the flex spline is that example's, not the default."""
-    name = next(p.stem for p in EXAMPLES if p.stem != DEFAULT_DESIGN and p not in PANCAKE_EXAMPLES)  # a cup's flex
+    name = next(p.stem for p in EXAMPLES if p.stem != DEFAULT_DESIGN)
     out = tmp_path / "flex.stl"
     proc = _cli("render", "--preset", name, "--part", "flex_spline", "-o", str(out))
     assert proc.returncode == 0, proc.stderr[-800:]
@@ -87,7 +87,7 @@ def test_unknown_preset_is_refused(tmp_path):
 
 def test_presets_listing():
     proc = _cli("presets")
-    assert proc.returncode == 0 and sorted(proc.stdout.split()) == sorted(p.stem for p in EXAMPLES)
+    assert proc.returncode == 0 and sorted(proc.stdout.split()) == sorted(p.stem for p in PRESET_EXAMPLES)
 
 
 def _teeth(mesh: trimesh.Trimesh, z: float) -> int:
