@@ -114,8 +114,11 @@ def pancake_stack(design: Design, lay, hub_h: float) -> Pancake:
     z_dyn_top = max(z_band_top + FLEX_PLAY + LIP_MIN, z_band_top + hub_h + AXIAL_GAP)
     ball, groove = p.ball_diameter, 0.5 * p.ball_diameter + p.race_clearance
     z_dyn_top = max(z_dyn_top, z_dyn + 2.0 * (RACE_LAND + groove))
-    root = max(float(np.hypot(*outlines.printed_dynamic_outline(design).T).max()),
-               float(np.hypot(*outlines.printed_circular_outline(design).T).max()))
+    # both rings' roots as the cup's layout takes the circular spline's: nominal root + the larger clearance
+    # (the printed outlines' vertices fall some um short of it, and the native twin computes the nominal)
+    long_axis = design.cam.long_radius - design.cam.R0
+    root = (max(design.circular_space.high_radius, long_axis + design.flex_tooth.high_radius)
+            + max(p.tip_clearance, p.flank_clearance))
     # the load's tapped holes between the teeth's roots and the groove's bottom, BOSS_WEB each side
     load_r = root + BOSS_WEB + 0.5 * p.tap_hole
     groove_bottom = load_r + 0.5 * p.tap_hole + BOSS_WEB
