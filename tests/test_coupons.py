@@ -14,7 +14,7 @@ import pytest
 import shapely
 import trimesh
 
-from conftest import HEAVY_EXAMPLES
+from conftest import HEAVY_EXAMPLES, ROOT
 from fourarc.cli import main
 from fourarc.geometry import outlines
 from fourarc.geometry.design import Design
@@ -240,3 +240,30 @@ def test_the_native_ring_coupon_is_the_python_one(tmp_path, values, clearance, v
         a, b = slice_polygons(native, z)[0], slice_polygons(python, z)[0]
         assert a.symmetric_difference(b).area < area_tol * b.area, z
         assert a.hausdorff_distance(b) < gap, z
+
+
+def _volumes(coupons) -> dict[str, float]:
+    from fourarc.parts.mesh import mesh_volume
+
+    return {c.name: mesh_volume(c.part.body.vertices, c.part.body.faces) for c in coupons}
+
+
+def test_a_pancake_is_calibrated_on_its_cup_twin():
+    """The pancake's rings and band are its cup twin's (same Zc rings, Zf teeth, clearances)."""
+    pancake = Design(resolve(ROOT / "examples" / "pancake_30.toml"))
+    twin = Design(resolve(ROOT / "examples" / "pancake_30.toml", {"layout": "cup"}))
+    ladder = (0.0, 0.1)
+    a, b = _volumes(cp.coupon_set(pancake, ladder)), _volumes(cp.coupon_set(twin, ladder))
+    assert a.keys() == b.keys() and {"tooth_ring_1", "tooth_ring_2", "flex_band", "cam"} <= a.keys()
+    assert all(a[k] == pytest.approx(b[k], rel=1e-12) for k in a)
+
+
+def test_a_ball_design_turns_its_band_on_a_sliding_cam_coupon():
+    """The grooved cam's section stops short of the band's bore; the coupon cam is the sliding cam's."""
+    balls = cp.coupon_set(Design(resolve(None, {"bearing": "balls"})), (0.1,))
+    printed = cp.coupon_set(Design(resolve(None, {})), (0.1,))
+    cam_of = lambda s: next(c for c in s if c.name == "cam")  # noqa: E731
+    reach = lambda c: float(np.hypot(*c.part.body.vertices[:, :2].T).max())  # noqa: E731
+    assert reach(cam_of(balls)) == pytest.approx(reach(cam_of(printed)), abs=1e-9)
+    band = next(c for c in balls if c.name == "flex_band").part.body.vertices
+    assert reach(cam_of(balls)) > float(np.hypot(*band[:, :2].T).min())  # it spreads the band, as the drive's cam

@@ -131,3 +131,10 @@ def test_the_example_matches_its_golden_data():
     from test_golden import test_example_matches_golden
 
     test_example_matches_golden(EXAMPLE)  # tests/golden/pancake_30.json, `make golden`
+
+
+def test_rate_refuses_a_pancake_naming_layout(capsys):
+    """The rating model is the cup's (one mesh, cup torsion and buckling): a pancake gets no cup figures."""
+    assert main(["rate", "--config", str(EXAMPLE), "--fast"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("fourarc: error: layout: ") and "\n" not in err

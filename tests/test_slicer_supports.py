@@ -83,3 +83,15 @@ def test_the_printed_race_needs_no_support(part, tmp_path):
         (tmp_path / name).write_text(text)
     render_stl(tmp_path / f"{part}.scad", tmp_path)
     assert supported(tmp_path / f"{part}.stl", part, design.params.material, tmp_path) == []
+
+
+@pytest.mark.parametrize("mode", ["M82", "M83"])
+def test_support_paths_are_read_in_either_extrusion_mode(mode):
+    """A 10 mm square of support interface, extruded in absolute (M82) or relative (M83) E; travel is not support."""
+    e = (lambda k: 0.5 * k) if mode == "M82" else (lambda k: 0.5)
+    corners = [(0, 0), (10, 0), (10, 10), (0, 10), (0, 0)]
+    lines = [mode, "G92 E0", ";TYPE:Support material interface", "G1 X0 Y0 F3000"]
+    lines += [f"G1 X{x} Y{y} E{e(k + 1):.3f}" for k, (x, y) in enumerate(corners[1:])]
+    lines += [";TYPE:Perimeter", "G1 X50 Y50 E9", ";TYPE:Support material interface", "G1 X60 Y60"]  # a travel
+    (island,) = support_islands("\n".join(lines))
+    assert island.bounds == pytest.approx((-0.225, -0.225, 10.225, 10.225), abs=1e-6)

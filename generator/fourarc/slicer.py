@@ -96,10 +96,13 @@ def support_islands(gcode: str, width: float = 0.45, kind: str = "Support materi
 
     segments: list[tuple[float, float, float, float]] = []
     x = y = e = 0.0
-    support = False
+    support = relative = False
     for line in gcode.splitlines():
         if line.startswith(";TYPE:"):
             support = line[6:].strip() == kind
+            continue
+        if line.startswith(("M82", "M83")):  # absolute or relative extrusion (PrusaSlicer writes one)
+            relative = line.startswith("M83")
             continue
         if line.startswith("G92") and " E" in line:
             e = float(line.split(" E", 1)[1].split()[0])
@@ -107,7 +110,8 @@ def support_islands(gcode: str, width: float = 0.45, kind: str = "Support materi
         if not line.startswith("G1 "):
             continue
         words = {w[0]: float(w[1:]) for w in line.split(";", 1)[0].split()[1:] if w[0] in "XYE" and len(w) > 1}
-        nx, ny, ne = words.get("X", x), words.get("Y", y), words.get("E", e)
+        nx, ny = words.get("X", x), words.get("Y", y)
+        ne = e + words.get("E", 0.0) if relative else words.get("E", e)
         if support and ne > e and (nx, ny) != (x, y):
             segments.append((x, y, nx, ny))
         x, y, e = nx, ny, ne

@@ -42,7 +42,8 @@ def run(args: argparse.Namespace) -> int:
     from ..files import write_atomic
     from ..parts.coupons import DEFAULT_LADDER
 
-    ladder = check_ladder(_ladder(args.ladder) or DEFAULT_LADDER)  # before the design: nothing written on error
+    given = _ladder(args.ladder)
+    ladder = check_ladder(DEFAULT_LADDER if given is None else given)  # before the design: nothing written on error
     design, name = part_design(args)
     coupons, data = calibration_set(design, name, ladder)
     out = Path(args.out) if args.out else Path("build") / "stl" / name / "coupons"

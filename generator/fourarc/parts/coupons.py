@@ -24,7 +24,7 @@ from shapely.geometry import Polygon
 from ..geometry import outlines
 from ..geometry.design import Design
 from ..params.bearings import Bearing
-from ..params.schema import BY_NAME, Inputs
+from ..params.schema import BY_NAME, Inputs, validate
 from . import csg, labels, measure
 from .drive import Layout, flex_spline, layout, wave_generator
 from .mesh import stack_mesh
@@ -225,10 +225,26 @@ def fit_plates(design: Design, lay: Layout) -> list[Coupon]:
 
 def coupon_set(design: Design, ladder: tuple[float, ...] = DEFAULT_LADDER) -> tuple[Coupon, ...]:
     """Every coupon of a design: the tooth rings at ``ladder`` (mm, sorted, checked by
-    :func:`fourarc.calibration.check_ladder`), the band, the cam, the fit plates."""
+    :func:`fourarc.calibration.check_ladder`), the band, the cam, the fit plates.
+
+    A pancake's coupons are its cup twin's (:func:`coupon_design`): the same Zc rings and Zf band; its
+    dynamic spline takes the same flank and tip clearance. A rolling wave generator's band turns on
+    a sliding-cam coupon (the grooved cam's section does not reach the band's bore).
+    """
+    design = coupon_design(design)
     lay = layout(design)
     rings = [tooth_ring(design, v, i) for i, v in enumerate(ladder)]
-    return tuple(rings + [flex_band(design, lay), cam(design, lay)] + fit_plates(design, lay))
+    turner = design if design.params.bearing == "printed" else _with(design, bearing="printed")
+    return tuple(rings + [flex_band(design, lay), cam(turner, layout(turner))] + fit_plates(design, lay))
+
+
+def coupon_design(design: Design) -> Design:
+    """The design the coupons are cut from: a pancake's cup twin (same teeth, rings and clearances)."""
+    return _with(design, layout="cup") if design.params.layout == "pancake" else design
+
+
+def _with(design: Design, **values) -> Design:
+    return Design(validate({**design.inputs.as_dict(), **values}))
 
 
 #: The drive part whose shipped print settings each kind takes (at LAYER_HEIGHT).

@@ -181,6 +181,9 @@ def build_chain(design: Design, res: Resolution, full: bool) -> Chain:
     """Contacts, the band's flexibility (full FE or reduced) and every series compliance."""
     p = design.params
     flex_mat, ring_mat = MATERIALS[p.material], MATERIALS[STRUCTURE_MATERIAL]
+    if p.layout == "pancake":  # its torque runs ring to ring through the band, over two meshes: not this model
+        raise ParamError("layout", "fourarc rate models the cup layout (one mesh, the cup's torsion and "
+                         "buckling); a pancake's two meshes are not rated yet")
     if design.root_margin < 0.0:  # the band FE needs a rim under the teeth, as the parts do
         raise ParamError("h", design._root_message())
     contacts = first_contacts(design, 1.0)
