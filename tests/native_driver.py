@@ -126,3 +126,21 @@ def python_and_native(tmp: Path, cases, parts, timeout: float = 300.0) -> dict:
 
     with ThreadPoolExecutor(max_workers=2) as pool:
         return dict(pool.map(render, jobs))
+
+
+def assert_parts_agree(meshes: dict, part: str, tolerance: float, bounds_mm: float = 0.05) -> None:
+    """Every case's ``part`` in ``meshes`` ({(case, part): (Python mesh, native mesh)}): the native mesh
+    one closed body, its bounding box within ``bounds_mm`` of the Python one's and its volume within
+    ``tolerance`` relative; prints the volumes (pytest -s) and names every case over the tolerance."""
+    lines, bad = [], []
+    for (name, p), (python, native) in sorted(meshes.items()):
+        if p != part:
+            continue
+        rel = (native.volume - python.volume) / python.volume
+        lines.append(f"{name}: python {python.volume:.3f} native {native.volume:.3f} mm3 ({rel:+.1e})")
+        assert native.is_watertight and native.body_count == 1, f"{name}/{part}: not one closed body"
+        assert abs(native.bounds - python.bounds).max() < bounds_mm, f"{name}/{part}: bounds differ"
+        if abs(rel) > tolerance:
+            bad.append(lines[-1])
+    print(f"\n{part}: " + "; ".join(lines))
+    assert lines and not bad, "\n".join(bad)

@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 import trimesh
 from conftest import EXAMPLES, NATIVE_EXAMPLES
-from native_driver import ENTRY, PRESETS, lit, python_and_native, run
+from native_driver import ENTRY, PRESETS, assert_parts_agree, lit, python_and_native, run
 
 
 OUTPUT_PARTS = ("housing", "output_flange", "end_cover")
@@ -49,18 +49,7 @@ def meshes(tmp_path_factory) -> dict[tuple[str, str], tuple[trimesh.Trimesh, tri
 
 @pytest.mark.parametrize("part", OUTPUT_PARTS)
 def test_native_output_part_matches_python(meshes, part):
-    lines, bad = [], []
-    for (name, p), (python, native) in sorted(meshes.items()):
-        if p != part:
-            continue
-        rel = (native.volume - python.volume) / python.volume
-        lines.append(f"{name}: python {python.volume:.3f} native {native.volume:.3f} mm3 ({rel:+.1e})")
-        assert native.is_watertight and native.body_count == 1, f"{name}/{part}: not one closed body"
-        assert abs(native.bounds - python.bounds).max() < 0.05, f"{name}/{part}: bounds differ"
-        if abs(rel) > TOLERANCE:
-            bad.append(lines[-1])
-    print(f"\n{part}: " + "; ".join(lines))
-    assert lines and not bad, "\n".join(bad)
+    assert_parts_agree(meshes, part, TOLERANCE)
 
 
 def test_every_example_has_its_output_parts(meshes):

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 import trimesh
 from conftest import PANCAKE_EXAMPLES
-from native_driver import python_and_native
+from native_driver import assert_parts_agree, python_and_native
 
 TOLERANCE = 1e-4
 BOUNDS_MM = 0.05
@@ -44,15 +44,4 @@ def test_every_pancake_example_and_part_is_compared(meshes):
 
 @pytest.mark.parametrize("part", PARTS)
 def test_native_pancake_part_matches_python(meshes, part):
-    lines, bad = [], []
-    for (name, p), (python, native) in sorted(meshes.items()):
-        if p != part:
-            continue
-        rel = (native.volume - python.volume) / python.volume
-        lines.append(f"{name}: python {python.volume:.3f} native {native.volume:.3f} mm3 ({rel:+.1e})")
-        assert native.is_watertight and native.body_count == 1, f"{name}/{part}: not one closed body"
-        assert abs(native.bounds - python.bounds).max() < BOUNDS_MM, f"{name}/{part}: bounds differ"
-        if abs(rel) > TOLERANCE:
-            bad.append(lines[-1])
-    print(f"\n{part}: " + "; ".join(lines))
-    assert lines and not bad, "\n".join(bad)
+    assert_parts_agree(meshes, part, TOLERANCE, BOUNDS_MM)

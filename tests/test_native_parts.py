@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 import trimesh
 from conftest import NATIVE_EXAMPLES
-from native_driver import ENTRY, LIBRARY, PRESETS, lit, python_and_native, run
+from native_driver import ENTRY, LIBRARY, PRESETS, assert_parts_agree, lit, python_and_native, run
 
 from fourarc.geometry.design import Design
 from fourarc.params.config import resolve
@@ -70,20 +70,7 @@ def test_assembly_and_all_evaluate_natively(tmp_path, part):
 
 @pytest.mark.parametrize("part", PARTS)
 def test_native_volume_matches_python(volumes, part):
-    lines, bad = [], []
-    for (name, p), (python, native) in sorted(volumes.items()):
-        if p != part:
-            continue
-        rel = (native.volume - python.volume) / python.volume
-        lines.append(f"{name}: python {python.volume:.2f} native {native.volume:.2f} mm3 ({rel:+.2e})")
-        assert native.is_watertight, f"{name}/{part}: native mesh is not watertight"
-        assert native.body_count == 1, f"{name}/{part}: {native.body_count} bodies"
-        if abs(rel) > TOLERANCE:
-            bad.append(lines[-1])
-        # same place too: the bounding boxes agree to well under a millimetre
-        assert abs(native.bounds - python.bounds).max() < 0.05, f"{name}/{part}: bounds differ"
-    print(f"\n{part}: " + "; ".join(lines))
-    assert not bad, "\n".join(bad)
+    assert_parts_agree(volumes, part, TOLERANCE)
 
 
 @pytest.mark.parametrize("missing", [{"output_bolts": 0}, {"centre_hole": 0.0}], ids=["bolt_holes", "centre_hole"])
