@@ -293,9 +293,8 @@ def fit_check(design: Design, meshes: Mapping[str, tuple[NDArray, NDArray]]) -> 
         for what, v in row["passes_through"].items():
             problems.append(f"assembly step {row['step']}: {what} on the way in ({v:.1f} mm^3)")
 
-    if p.bearing == "balls":  # the rolling wave generator: balls, cage and cam (kept out of the sequence check)
-        problems += _ball_checks(design, lay, place(manifold(*meshes["ball_cage"]), where["ball_cage"]), solids,
-                                 collisions, contacts)
+    if p.bearing == "balls":  # the rolling wave generator: balls, cage and cam, with their ball-race contacts
+        problems += _ball_checks(design, lay, placed["ball_cage"], solids, collisions, contacts)
     line = design.assembled
     slack = 2.0 * math.pi * line.slack  # perimeter the flex bore has to spare on the wave generator
     if abs(line.long_axis_error) > ASSEMBLED_TOLERANCE:

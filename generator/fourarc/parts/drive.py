@@ -36,7 +36,7 @@ from .mesh import radial_hole_mesh, ring_with_angles, stack_mesh, subtract
 from .output import OutputStack, end_cover, housing, output_flange, output_stack
 
 #: NEMA 17: 31 mm bolt square, 22 mm pilot.
-NEMA17_BOLT_SQUARE = 31.0
+NEMA17_BOLT_SQUARE = limits.NEMA17_BOLT_SQUARE
 PART_NAMES = ("wave_generator", "flex_spline", "circular_spline", "motor_mount", "housing",
               "output_flange", "end_cover")
 
@@ -52,7 +52,7 @@ HUB_WALL = 1.5
 HUB_MARGIN = 1.0
 #: The set-screw holes an M3 grub screw takes, mm (2.5: tapped; 2.9: self-forming in PETG).
 M3_HOLE = (2.5, 3.4)
-MOTOR_SCREW_HEAD = limits.M3_HEAD[1]  # the motor screws' heads stand this high on the plate, mm
+MOTOR_SCREW_HEAD = limits.MOTOR_SCREW_HEAD  # the motor screws' heads stand this high on the plate, mm
 
 
 @dataclass(frozen=True)

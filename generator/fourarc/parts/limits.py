@@ -56,3 +56,8 @@ def hole_ring_max(count: int, circle_d: float, start_deg: float, r_in: float, r_
 def bore_max(others: Sequence[tuple[NDArray, float]]) -> float:
     """Largest central bore leaving :data:`WEB_MM` to every hole (centres (k, 2), diameter)."""
     return float(min(2.0 * (np.linalg.norm(np.asarray(c), axis=-1).min() - 0.5 * d - WEB_MM) for c, d in others))
+
+
+#: NEMA 17 motor: the screws' square (mm), and how high their heads stand on the motor plate (mm).
+NEMA17_BOLT_SQUARE = 31.0
+MOTOR_SCREW_HEAD = M3_HEAD[1]

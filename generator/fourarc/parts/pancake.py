@@ -99,7 +99,7 @@ def pancake_stack(design: Design, lay, hub_h: float) -> Pancake:
     if overlap < 0.3:
         raise ParamError("h", f"the lips that hold the flex ring reach only {overlap:.2f} mm over its teeth "
                          "(needs 0.3 mm): raise h or the flex addendum")
-    pocket_h = limits.M3_HEAD[1] + 0.5  # the motor screws' heads, as drive.MOTOR_SCREW_HEAD
+    pocket_h = limits.MOTOR_SCREW_HEAD + 0.5  # the motor screws' heads and 0.5 mm over them
     if p.head_clearance - pocket_h < LIP_MIN:
         raise ParamError("head_clearance", f"{p.head_clearance:g} mm leaves the circular spline's lip over the "
                          f"motor screws' heads under {LIP_MIN:g} mm (needs {pocket_h + LIP_MIN:g} mm)")
@@ -233,7 +233,7 @@ def circular_ring(design: Design, lay) -> csg.Part:
     outer = csg.circle_points(lay.housing_d, p.fn)
     bolts = _ring_holes(p, lay.housing_bolt_circle, p.housing_bolt_hole)
     lip = csg.circle_points(2.0 * pc.lip_r, p.fn)
-    square = 0.5 * 31.0 * math.sqrt(2.0)  # NEMA 17 bolt square's half diagonal
+    square = 0.5 * limits.NEMA17_BOLT_SQUARE * math.sqrt(2.0)  # the bolt square's half diagonal
     heads = tuple(csg.ring_of_circles(4, 2.0 * square, limits.M3_HEAD[0] + 2.0 * HEAD_ROOM, 45.0))
     bore = _baked(outlines.printed_circular_outline(design))
     layers = (_prism(0.0, pc.pocket_h, outer, (lip, *heads, *bolts)),
