@@ -1255,7 +1255,8 @@ function fourarc_design_mt(d) =
 // Description:
 //   Equivalent gear of Zt teeth, module mt, pitch radius R0 + h (eq 19); tip
 //   r + (ha + x) mt, root r - (hf - x) mt (shift x for involute teeth only).
-//   Asserts when the teeth come to a point or their flanks cross.
+//   Asserts when the teeth come to a point or their flanks cross, on the
+//   gear or on the printed (round) flex.
 // Arguments:
 //   design = from fourarc_design()
 // Example:
@@ -1283,6 +1284,10 @@ function fourarc_flex_tooth(d) =
          fl = _fa_corners(d, raw, Zt, m, concat([["high", fourarc_get(d, "tip_radius"), "tip_radius"]],
                                                 generated ? [] : [["low", rf, "root_fillet"]])))
     assert(!generated || fourarc_tooth_ang(fl)[0] < 180 / Zt, str("root_fillet: ", rf, " mm is too large for the teeth (module ", m, " mm)"))
+    // on the printed (round) flex, radius R, a root point (u, v) sits at atan(u / (R + v)): wider than on the gear
+    let (R0 = fourarc_cam_R0(cam), R = 0.5 * (R0 + fourarc_cam_R1(cam)), rho0 = fourarc_tooth_rho(fl)[0], a0 = fourarc_tooth_ang(fl)[0])
+    assert(atan2(rho0 * sin(a0), R + rho0 * cos(a0) - R0) < 180 / fourarc_get(d, "zf"),
+           "dedendum_flex: flex tooth flanks cross above the root on the printed (round) flex; lower the dedendum")
     [fourarc_tooth_rho(fl), fourarc_tooth_ang(fl), r, low, high, Zt];
 
 // Function: fourarc_circular_space()

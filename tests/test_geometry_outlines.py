@@ -8,8 +8,10 @@ import shapely
 
 from conftest import EXAMPLES
 from fourarc.geometry import outlines as O
+from fourarc.geometry import teeth as T
 from fourarc.geometry.design import Design
 from fourarc.params.config import resolve
+from fourarc.params.schema import ParamError
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
@@ -26,6 +28,32 @@ def test_outlines_are_valid_and_toothed(path):
     # the flex band's root circle lies where the design says
     r = np.hypot(*O.flex_outline(d).T)
     assert r.min() == pytest.approx(d.cam.R + d.flex_root_offset, abs=0.01)
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+def test_printed_root_half_angle_is_where_the_outline_puts_the_root(path):
+    d = Design(resolve(path))
+    first = O.flex_outline(d)[0]  # tooth 0 (on +x), the foot of its -angle flank
+    half = T.printed_root_half_angle(d.flex_tooth, d.cam.R0, d.cam.R)
+    assert math.atan2(first[1], first[0]) == pytest.approx(-half, abs=1e-12)
+    assert half < math.pi / d.inputs["zf"]
+
+
+#: the sweep's seed 96 (the slow tier's seed-96 raised in the loft: its outline crossed itself): a
+#: 0.003 mm root land on the equivalent gear, none on the round print (its root 0.8 mm above the line)
+CLOSED_ON_THE_PRINT = {"zc": 114, "zf": 110, "df": 101.5, "h": 1.449, "tooth": "cycloid", "addendum": 0.428,
+                       "dedendum": 0.647, "rolling_radius": 0.343}
+
+
+def test_a_root_land_closed_on_the_print_is_refused_naming_the_dedendum():
+    d = Design(resolve(None, CLOSED_ON_THE_PRINT))
+    assert 0.0 < d.flex_cell_spec.form.low_land_half_angle  # the gear alone would accept it
+    with pytest.raises(ParamError, match="printed") as err:
+        O.flex_outline(d)
+    assert err.value.param == "dedendum_flex"
+    # a hair more rolling radius opens the land again: the outline is one simple polygon
+    ok = Design(resolve(None, {**CLOSED_ON_THE_PRINT, "rolling_radius": 0.345}))
+    assert shapely.Polygon(O.flex_outline(ok)).is_valid
 
 
 def _crossings(points, radius):

@@ -82,6 +82,9 @@ REFUSALS: tuple[tuple[dict[str, Any], str], ...] = (
     ({"tooth": "cycloid", "rolling_radius": 0.1}, "cannot reach"),
     ({"addendum": 1.5, "dedendum": 0.4, "h": 3.0, "pressure_angle": 30.0}, "point"),
     ({"tooth": "involute", "dedendum_circular": 2.0}, "close to a point"),
+    # the gear keeps a 0.003 mm root land; on the round print the root sits wider and closes it
+    ({"zc": 114, "zf": 110, "df": 101.5, "h": 1.449, "tooth": "cycloid", "addendum": 0.428, "dedendum": 0.647,
+      "rolling_radius": 0.343}, "printed (round) flex"),
     ({"centre_hole": 88.0, "output_bolts": 0}, "wider than the flex bore"),
     ({"output_bolt_circle": 14.0}, "reach the centre hole"),
     ({"output_bolt_circle": 86.0}, "reach the wall"),

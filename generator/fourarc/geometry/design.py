@@ -129,9 +129,12 @@ class Design:
         """What the conjugate circular spline depends on (the bore is cached on it)."""
         return conjugate.SweepSpec(self.flex_cell_spec, self.params.zc, self.params.zf)
 
-    @property
+    @cached_property
     def flex_tooth(self) -> teeth_mod.ToothForm:
-        return self.flex_cell_spec.form
+        """The flex tooth on its equivalent gear, refused where its root lands close on the printed flex."""
+        form = self.flex_cell_spec.form
+        teeth_mod.check_printed_root(form, self.cam.R0, self.cam.R, self.params.zf)
+        return form
 
     @cached_property
     def circular_space(self) -> teeth_mod.ToothForm:

@@ -32,6 +32,7 @@ def flex_outline(design: Design) -> NDArray:
     Tooth k sits at angle 2 pi k / Zf on the circle of radius df/2, tooth 0 on +x.
     """
     zf, R = design.params.zf, design.cam.R
+    design.flex_tooth  # noqa: B018  (its refusals: the teeth must leave a root land on this circle)
     theta = 2.0 * math.pi * np.arange(zf) / zf
     normals = np.stack([np.cos(theta), np.sin(theta)], axis=-1)
     teeth = teeth_mod.place(flex_tooth_local(design), R * normals, normals)

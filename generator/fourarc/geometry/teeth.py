@@ -223,6 +223,26 @@ def _check_external(form: ToothForm) -> None:
         raise ParamError("dedendum_flex", "flex tooth flanks cross above the root; lower the dedendum")
 
 
+def printed_root_half_angle(form: ToothForm, arc_radius: float, radius: float) -> float:
+    """Half the angle a flex tooth takes at its root on the printed (round) flex, rad.
+
+    The tooth is cut on its equivalent gear about a centre ``arc_radius`` (R0) below the neutral
+    line and printed on a circle of ``radius`` R = df / 2 (eq 11): a root point (u, v) of the local
+    frame then sits at atan(u / (R + v)). With the root above the neutral line (v > 0) and R > R0
+    that is wider than the gear's own angle, so a root land the gear keeps can close on the print.
+    """
+    rho, ang = float(form.rho[0]), float(form.ang[0])
+    return math.atan2(rho * math.sin(ang), radius + rho * math.cos(ang) - arc_radius)
+
+
+def check_printed_root(form: ToothForm, arc_radius: float, radius: float, z: int) -> None:
+    """Refuse flex teeth whose root lands close on the printed flex of ``z`` teeth (see
+    :func:`printed_root_half_angle`): its outline would cross itself between the teeth."""
+    if printed_root_half_angle(form, arc_radius, radius) >= math.pi / z:
+        raise ParamError("dedendum_flex", "flex tooth flanks cross above the root on the printed (round) flex; "
+                                          "lower the dedendum")
+
+
 def _check_internal(form: ToothForm) -> None:
     if form.high_land_half_angle <= 0.0:
         raise ParamError("dedendum_circular", "circular-spline spaces close to a point; lower the dedendum")
