@@ -1793,8 +1793,11 @@ function fourarc_warnings(d) =
 _FA_CONJUGATE_RING = [
     ["enveloped", true], ["flex_choice", "flex_tooth"],
     ["ring_root", function (d) fourarc_conjugate_root(d)],
-    ["ring_tip", function (d) fourarc_conjugate_tip_radius(d)],
+    ["ring_tip", function (d) _fa_conjugate_bore_tip(d)],
     ["ring_tip_root", function (d) _fa_conjugate_tip_root_radii(d)]];
+// the least radius of a conjugate bore (either ring): the tip circle, or where the flex root land sweeps past it at
+// the long axis, whichever is further out (the swept cells cover every angle there; geometry/conjugate.py bore_outline)
+function _fa_conjugate_bore_tip(d) = max(fourarc_conjugate_tip_radius(d), _fa_conjugate_tip_root_radii(d)[0]);
 // a conjugate ring's (the flex root land and tips at the long axis, either ring)
 function _fa_conjugate_tip_root_radii(d) =
     let (cam = fourarc_design_cam(d), ft = fourarc_flex_tooth(d), axis = fourarc_cam_E(cam))
@@ -2504,10 +2507,12 @@ module _fa_printed_bore(d, dynamic = false) {
     // delta (mitred) where a round join only adds vertices: Clipper puts two at every convex corner, so
     // the closing's dilation and the clearance offset tripled the bore's 6 900 (robot_joint_40); a mitred
     // dilation undone by a round erosion is the same closing, and at the nominal bore's corners (a few
-    // degrees) a mitre stands off a round join by c (1 / cos(a / 2) - 1), under 1 um
+    // degrees) a mitre stands off a round join by c (1 / cos(a / 2) - 1), under 1 um. The opening's
+    // erosion stays round: mitred, it cut the zone steps' corners square and the round dilation did not
+    // give them back (pancake_30's bore 2.05 mm2 short of Python's, its ring 3.4e-4 heavy)
     offset(r = -fourarc_get(d, "tip_radius"), $fn = fn) offset(delta = fourarc_get(d, "tip_radius"))
         if (c[1] > c[0])  // tips and roots opened further, then the zone's step rounded (an opening)
-            offset(r = fourarc_get(d, "tip_radius"), $fn = fn) offset(delta = -fourarc_get(d, "tip_radius"))
+            offset(r = fourarc_get(d, "tip_radius"), $fn = fn) offset(r = -fourarc_get(d, "tip_radius"), $fn = fn)
                 union() {
                     offset(delta = c[0]) nominal();
                     polygon(_fa_zone_circle(radii[0] + c[1], zc));
@@ -2852,9 +2857,9 @@ function fourarc_pancake_stack(d) =
     let (g = function (k) fourarc_get(d, k), cam = fourarc_design_cam(d), c = max(fourarc_flank_clearance(d)),
          face = 0.5 * (g("band_width") - _FA_PANCAKE_AXIAL_GAP),
          lip_r = fourarc_cam_R0(cam) + fourarc_cam_E(cam) - 0.5 * g("wall") + _FA_PANCAKE_LIP_GAP,
-         // the printed rings' tips and roots: the nominal ones opened by the larger clearance
-         cs_tip = _fa_tooth_form(d, "ring_tip")(d),
-         tips = min(cs_tip, fourarc_conjugate_tip_radius(d)) + c,
+         // the printed rings' tips and roots: the nominal ones opened by the larger clearance (the dynamic spline
+         // is always conjugate); parts/pancake.py retention() reads them off the printed outlines
+         tips = min(_fa_tooth_form(d, "ring_tip")(d), _fa_conjugate_bore_tip(d)) + c,
          root = max(_fa_tooth_form(d, "ring_root")(d),
                     fourarc_conjugate_root(d, zr = g("zf"))) + c,
          pocket_h = _FA_MOTOR_SCREW_HEAD + 0.5)
