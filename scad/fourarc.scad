@@ -1631,8 +1631,8 @@ function fourarc_layout(d) =
     assert(_fa_wave_generator(d, "check")(d))  // the wave generator's own refusals (Section: Wave generator: ...)
     let (wall_in = R - 0.5 * wall,
          bearing = _fa_wave_generator(d, "bearing"),
-         // a printed cam perimeter-matched to the flex bore at cam_fit = 0 (generator/fourarc/geometry/fits.py)
-         t = is_undef(bearing) ? -(0.5 * wall + g("cam_fit")) : -(0.5 * wall + 0.5 * (fourarc_bearing_od(bearing) - fourarc_bearing_bore(bearing))),
+         // the cam's surface from the neutral line: the wave generator's (its record's cam_offset)
+         t = _fa_wave_generator(d, "cam_offset")(d),
          perimeter = PI * (fourarc_cam_R0(cam) + fourarc_cam_R1(cam) + 2 * t),
          centre = g("centre_hole"),
          bolt_circle = is_undef(g("output_bolt_circle")) ? 0.5 * (centre + 2 * wall_in) : g("output_bolt_circle"),
@@ -1701,7 +1701,7 @@ function fourarc_layout(d) =
      ["cam_offset", t], ["housing_d", 2 * (root_cs + g("housing_wall"))],
      ["housing_bolt_circle", 2 * root_cs + g("housing_wall")],
      ["band_z", g("mount_thickness") + g("head_clearance")],
-     ["bearing_width", is_undef(bearing) ? 0 : fourarc_bearing_width(bearing)]]);
+     ["bearing_width", _fa_wave_generator(d, "width")(d)]]);
 
 // Function: fourarc_rim_thickness()
 // Synopsis: What bends under the teeth, mm: from the wall's inner face to the tooth root, at least the wall.
@@ -2262,7 +2262,9 @@ function _fa_balls_ok(d) =
 // adds the ball cage and refuses what _fa_balls_ok() refuses
 _FA_BALLS = [
     ["slides", false], ["ball_cage", true], ["rollers", false], ["bearing", undef],
-    ["check", function (d) _fa_balls_ok(d)]];
+    ["check", function (d) _fa_balls_ok(d)],
+    // the cam's surface is the groove bottom, and the cage stands on the band (variants/balls.py cam_offset)
+    ["cam_offset", function (d) fourarc_ball_race(d)[3]], ["width", function (d) fourarc_ball_cage_size(d)[2]]];
 
 
 // Section: Roller wave generator
@@ -2409,7 +2411,10 @@ module fourarc_rollers(d) {
 // does not apply; it draws the carrier and refuses what _fa_rollers_ok() refuses
 _FA_ROLLERS = [
     ["slides", false], ["ball_cage", false], ["rollers", true], ["bearing", undef],
-    ["check", function (d) _fa_rollers_ok(d)]];
+    ["check", function (d) _fa_rollers_ok(d)],
+    // the carrier's plate edge, and the rollers' width (variants/rollers.py cam_offset)
+    ["cam_offset", function (d) -(0.5 * fourarc_get(d, "wall") + _FA_ROLLER_PLATE_GAP)],
+    ["width", function (d) fourarc_roller_bearing(d)[3]]];
 
 
 // Section: Variant dispatch
@@ -2475,13 +2480,20 @@ _FA_CUT_RING = [
 
 // Section: Wave generator: printed cam
 //   The flex spline slides on the printed cam, cam_fit inside the flex bore (fourarc_wave_generator).
-_FA_PRINTED_CAM = [["slides", true], ["ball_cage", false], ["rollers", false], ["bearing", undef], ["check", function (d) true]];
+_FA_PRINTED_CAM = [["slides", true], ["ball_cage", false], ["rollers", false], ["bearing", undef], ["check", function (d) true],
+                   // perimeter-matched to the flex bore at cam_fit = 0 (geometry/fits.py); no bearing
+                   ["cam_offset", function (d) -(0.5 * fourarc_get(d, "wall") + fourarc_get(d, "cam_fit"))],
+                   ["width", function (d) 0]];
 
 
 // Section: Wave generator: 618xx bearing
 //   The bearing's inner ring is deformed onto the cam; the dispatch adds its row (_FOURARC_BEARINGS) under
 //   "bearing", which fourarc_layout() sizes the cam and checks the band by.
-_FA_618XX = [["slides", false], ["ball_cage", false], ["rollers", false], ["check", function (d) true]];
+_FA_618XX = [["slides", false], ["ball_cage", false], ["rollers", false], ["check", function (d) true],
+              // the inner ring's bore on the cam: the flex bore less the ring's section (variants/bearing_618.py)
+              ["cam_offset", function (d) let (b = _fa_wave_generator(d, "bearing"))
+                  -(0.5 * fourarc_get(d, "wall") + 0.5 * (fourarc_bearing_od(b) - fourarc_bearing_bore(b)))],
+              ["width", function (d) fourarc_bearing_width(_fa_wave_generator(d, "bearing"))]];
 
 // (the ball wave generator) the record _FA_BALLS ends Section: Ball wave generator.
 

@@ -162,7 +162,10 @@ def _limit(key: str) -> float:
 def test_vectors_cover_every_example_and_the_extra_cams(vectors):
     from conftest import EXAMPLES
 
-    assert sorted(c["name"] for c in vectors["designs"]) == sorted(p.stem for p in EXAMPLES)
+    from vectors import EXTRA_DESIGNS
+
+    assert sorted(c["name"] for c in vectors["designs"]) == sorted([p.stem for p in EXAMPLES] + [n for n, _ in EXTRA_DESIGNS])
+    assert {c["values"]["bearing"] for c in vectors["designs"]} >= {"printed", "balls", "rollers", "61816"}
     assert len(vectors["cams"]) >= 4
     forms = {c["values"]["tooth"] for c in vectors["designs"]}
     assert {"involute", "cycloid"} <= forms
