@@ -123,6 +123,23 @@ def test_sigint_at_any_moment_exits_130_with_the_old_set(moment, tmp_path, monke
     _check_interrupted(tmp_path, run, old_scad, old_stl)
 
 
+def test_python_m_exits_with_main_s_status_after_an_interrupt_ended_a_string_exec(tmp_path):
+    """CPython under ``-m`` dies by SIGINT at exit once a KeyboardInterrupt ended a string exec (dataclasses make
+    their methods so: Ctrl-C during an import), whatever main() returned; fourarc's __main__ resets that. The
+    slow tier's design moment saw -2 once in about ten runs under load; here the trip is made on purpose."""
+    (tmp_path / "trip").mkdir()
+    # main() as the interrupted run's: a KeyboardInterrupt ends its last string exec, and it returns its status
+    (tmp_path / "trip" / "__main__.py").write_text(
+        "import runpy\nimport fourarc.cli\nreal = fourarc.cli.main\n\n"
+        "def main(argv=None):\n    status = real(argv)\n    try:\n        exec('raise KeyboardInterrupt')\n"
+        "    except KeyboardInterrupt:\n        pass\n    return status\n\n"
+        "fourarc.cli.main = main\nrunpy.run_module('fourarc.cli', run_name='__main__', alter_sys=True)\n",
+        encoding="utf-8")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")]))
+    run = subprocess.run([sys.executable, "-m", "trip", "params"], capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert run.returncode == 0, (run.returncode, run.stderr[-500:])
+
+
 def test_an_interrupt_during_the_swap_puts_every_old_folder_back(tmp_path, monkeypatch):
     """SIGINT arriving while the folders are being swapped in (signals held): the swap is undone first."""
     a, b = tmp_path / "a", tmp_path / "b"
