@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .plane import sorted_union
+
 SQRT2 = math.sqrt(2.0)
 
 
@@ -181,7 +183,7 @@ def cam_outline(cam: FourArcCam, offset: float = 0.0, segments: int = 360) -> ND
     L = c.perimeter
     s = np.linspace(-c.a, L - c.a, segments, endpoint=False)
     junctions = np.array([c.a, c.a + c.b, 3 * c.a + c.b, 3 * c.a + 2 * c.b])
-    s = np.union1d(s, junctions)
+    s = sorted_union(s, junctions)
     points, _, _ = neutral_frame(c, s)
     return points
 

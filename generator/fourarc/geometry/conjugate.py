@@ -51,7 +51,7 @@ from .. import cache
 from . import cam as cam_mod
 from . import teeth as teeth_mod
 from .flexcell import Body, FlexCellSpec, flex_cell, open_run
-from .plane import rotate
+from .plane import rotate, sorted_union
 
 __all__ = ["Body", "SweepSpec", "bore_outline", "conjugate_space", "dynamic_spec", "flex_cell", "open_run",
            "tip_radius"]
@@ -146,13 +146,14 @@ def swept_space(spec: SweepSpec, wg_angles: NDArray | None = None, hulls: bool =
         xy = lobe_poses(spec, dense, cell)
         radius = np.hypot(xy[..., 0], xy[..., 1]).max(axis=1)
         reach = radius >= tip_radius(spec) - 0.05 * spec.cell.teeth.module
-        move = np.linalg.norm(np.diff(xy, axis=0), axis=-1).max(axis=1)
+        step = np.diff(xy, axis=0)  # per coordinate: the same sums as np.linalg.norm, without its strided reduce
+        move = np.sqrt(step[..., 0] * step[..., 0] + step[..., 1] * step[..., 1]).max(axis=1)
         travelled = np.concatenate([[0.0], np.cumsum(np.where(reach[1:] | reach[:-1], move, 0.0))])
         pick = np.flatnonzero(np.diff(np.floor(travelled / STEP_MM), prepend=-1.0) > 0)
         # the deepest poses (the long axis, phi = 0, and any local maximum of reach) bound the space's
         # bottom, where the tip's path turns: a chord between poses either side would cut it short
         peaks = 1 + np.flatnonzero((radius[1:-1] >= radius[:-2]) & (radius[1:-1] >= radius[2:]))
-        pick = np.union1d(pick, np.concatenate([[0, dense.size // 2, dense.size - 1], peaks]))
+        pick = sorted_union(pick, np.concatenate([[0, dense.size // 2, dense.size - 1], peaks]))
         pick = pick[reach[pick] | np.roll(reach, 1)[pick] | np.roll(reach, -1)[pick]]
         wg_angles = dense[pick]
     pieces = shapely.polygons(lobe_poses(spec, wg_angles, cell))

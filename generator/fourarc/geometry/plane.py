@@ -16,3 +16,14 @@ def rotate(xy: NDArray, angle: ArrayLike) -> NDArray:
     c, s = np.cos(a), np.sin(a)
     x, y = xy[..., 0], xy[..., 1]
     return np.stack([c * x - s * y, s * x + c * y], axis=-1)
+
+
+def sorted_union(a: ArrayLike, b: ArrayLike) -> NDArray:
+    """``np.union1d(a, b)`` (the sorted distinct values of both) for values without NaN, by numpy's own
+    sort and compare: ``np.unique`` imports ``numpy.ma`` on first use (10 ms of `fourarc design`)."""
+    aux = np.concatenate((np.asarray(a), np.asarray(b)), axis=None)
+    aux.sort()
+    keep = np.empty(aux.shape, dtype=bool)
+    keep[:1] = True
+    np.not_equal(aux[1:], aux[:-1], out=keep[1:])
+    return aux[keep]

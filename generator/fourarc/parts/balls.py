@@ -35,6 +35,7 @@ from shapely.geometry import Polygon as ShapelyPolygon
 from ..geometry import balls as balls_mod
 from ..geometry import cam as cam_mod
 from ..geometry.design import Design
+from ..geometry.plane import sorted_union
 from ..params.bearings import BALLS
 from ..params.schema import ParamError
 from . import csg
@@ -145,7 +146,7 @@ def cam_sections(design: Design, bore: ShapelyPolygon, segments: int) -> list[tu
     a = math.radians(FLANK_DEG)
     half = radius * math.sin(a) + (depth - radius * (1.0 - math.cos(a))) / math.tan(a)  # groove half-width
     L = cam.perimeter
-    s = np.union1d(np.linspace(-cam.a, L - cam.a, segments, endpoint=False),
+    s = sorted_union(np.linspace(-cam.a, L - cam.a, segments, endpoint=False),
                    [cam.a, cam.a + cam.b, 3 * cam.a + cam.b])  # the fourth, 3a + 2b, is the start -a
     s = s[np.concatenate([[True], np.diff(s) > 1e-3])]  # a junction next to a sample would be a sliver edge
     z = np.linspace(zc - half, zc + half, GROOVE_LAYERS + 1)
