@@ -25,6 +25,22 @@ def test_every_example_builds_all_parts():
         assert lay.wall_out <= Design(resolve(path)).cam.R + 0.5 * Design(resolve(path)).inputs["wall"]
 
 
+def test_size_is_the_predicted_box_with_or_without_the_overlay():
+    """measure.size skips the overlay when every cut-out lies inside the first shape's box (the
+    default's circular spline) and runs it when one reaches out (robot_joint_40_tight's bore): the
+    same floats as predict's box either way."""
+    skipped = 0
+    for path in EXAMPLES:
+        design = Design(resolve(path))
+        for part in drive.build_parts(design)[1]:
+            box = measure.predict(part, design.params.fn)
+            assert measure.size(part, design.params.fn) == tuple(hi - lo for lo, hi in zip(box.bbox_min, box.bbox_max))
+            if isinstance(part.body, csg.Extrude) and isinstance(part.body.shape, csg.Difference):
+                whole = measure.shape2d(part.body.shape.first, design.params.fn).bounds
+                skipped += measure.bounds2d(part.body.shape, design.params.fn) == whole
+    assert skipped >= len(EXAMPLES)  # the shortcut is taken (circular splines, motor mounts), not only the overlay
+
+
 def test_bearing_needs_matching_df_and_then_its_ring_fits_the_cam():
     with pytest.raises(ParamError, match=r"^df: bearing 61814 .* needs df = OD \+ wall = 91.00 mm"):
         build(bearing="61814")

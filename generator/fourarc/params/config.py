@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import tomllib
 from collections.abc import Collection, Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -34,6 +33,8 @@ def read_config(path: str | Path, accepts: Collection[str] = BY_NAME, kind: str 
     size = path.stat().st_size
     if size > MAX_CONFIG_BYTES:
         raise ParamError("config", f"{path.name} is {size} bytes; a {kind} is at most {MAX_CONFIG_BYTES}")
+    import tomllib  # only a design file needs the parser (the default design reads none)
+
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8-sig"))  # editors may start UTF-8 with a BOM
     except UnicodeDecodeError:

@@ -56,6 +56,33 @@ def shape2d(shape: csg.Shape, fn: int):
     raise TypeError(f"unknown shape {type(shape).__name__}")
 
 
+def bounds2d(shape: csg.Shape, fn: int) -> tuple[float, float, float, float]:
+    """``shape2d(shape, fn).bounds`` (x0, y0, x1, y1), mm: a difference whose cut-outs all lie strictly
+    inside its first shape's box keeps that box's extreme vertices, so it is that box, with no overlay."""
+    if isinstance(shape, csg.Difference):
+        x0, y0, x1, y1 = box = bounds2d(shape.first, fn)
+        if all(x0 < a and y0 < b and c < x1 and d < y1 for a, b, c, d in (_box_around(s, fn) for s in shape.rest)):
+            return box
+    return shape2d(shape, fn).bounds
+
+
+#: Slack on a box that holds a shape (mm): a buffer's arc vertices are r from the outline, to rounding.
+_BOX_SLACK = 1e-6
+
+
+def _box_around(shape: csg.Shape, fn: int) -> tuple[float, float, float, float]:
+    """A box holding ``shape`` (its bounds, or larger): an offset by r stays within its child's box
+    grown by r (the buffer's vertices lie on the arcs, its edges inside them), and a difference within
+    its first shape's, so the bore's offsets are not buffered just to be tested."""
+    if isinstance(shape, csg.Offset):
+        grow = max(0.0, shape.sign * csg.value(shape.r)) + _BOX_SLACK
+        x0, y0, x1, y1 = _box_around(shape.child, fn)
+        return x0 - grow, y0 - grow, x1 + grow, y1 + grow
+    if isinstance(shape, csg.Difference):
+        return _box_around(shape.first, fn)
+    return shape2d(shape, fn).bounds
+
+
 def shaft_bore(shaft: csg.Shaft, fn: int):
     """The bore for a motor shaft, as the emitted OpenSCAD module draws it."""
     r = 0.5 * csg.value(shaft.d) + csg.value(shaft.fit)
@@ -85,15 +112,18 @@ def predict(part: csg.Part, fn: int) -> Prediction:
 
 
 def size(part: csg.Part, fn: int) -> tuple[float, float, float]:
-    """The part's bounding-box extent (x, y, z), mm: :func:`predict`'s, without meshing a stacked
-    or lazy mesh of prisms (its vertices are its layers' ring points)."""
+    """The part's bounding-box extent (x, y, z), mm: :func:`predict`'s box, without meshing a stacked
+    or lazy mesh of prisms (its vertices are its layers' ring points) or measuring a volume."""
     body = part.body
     if isinstance(body, (StackedMesh, LazyMesh)) and not body.cuts:
         rings = np.vstack([r for q in body.layers for r in (q.outline, *q.holes, *(() if q.top is None else (q.top,)))])
         z = [v for q in body.layers for v in (q.z0, q.z1)]
         return (*(rings.max(axis=0) - rings.min(axis=0)), max(z) - min(z))
-    box = predict(part, fn)
-    return tuple(hi - lo for lo, hi in zip(box.bbox_min, box.bbox_max))
+    if isinstance(body, csg.Mesh):
+        v = body.vertices
+        return tuple(v.max(axis=0) - v.min(axis=0))
+    x0, y0, x1, y1 = bounds2d(body.shape, fn)  # predict's box, without its volume and radial holes
+    return (x1 - x0, y1 - y0, csg.value(body.height))
 
 
 def _radial_hole_volume(section, hole: csg.RadialHole, strips: int = 400) -> float:

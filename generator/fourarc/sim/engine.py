@@ -42,7 +42,6 @@ import dataclasses
 import math
 import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -175,6 +174,8 @@ def simulate(design: Design, steps: int = 360, cam: str = "fourarc", start: floa
 
     starts = list(range(0, steps, _CHUNK))
     chunks: dict[int, dict[str, NDArray]] = {}
+    from concurrent.futures import ThreadPoolExecutor  # simulate's threads: the design check has none
+
     # shapely's vectorised calls release the GIL: chunks run side by side on the cores
     with ThreadPoolExecutor(max_workers=max(1, min(_WORKERS, len(starts)))) as pool:
         for lo, chunk in zip(starts, pool.map(run, starts)):
