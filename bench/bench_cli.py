@@ -2,7 +2,7 @@
 --json` on the default design, and `fourarc print` as a whole process, the OpenSCAD renders it starts
 included; each on a design seen before (its slow results and meshes kept by :mod:`fourarc.cache`,
 Python's bytecode cache and the OS's caches already there: the issue's "warm") and on one not seen
-(an empty cache: what a maker trying a new value waits for).
+(what a maker trying a new value waits for: `design` with the cache off, `print` with an empty one).
 
 Each run is a fresh process; CPU is user + system of it and every child it waited for (wait4),
 which other jobs on a shared machine stretch far less than the wall time. The runs use a cache
@@ -33,9 +33,9 @@ def fourarc_command() -> list[str]:
 ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 
 
-def run_cpu(args: list[str], cache: Path) -> tuple[float, float, float]:
+def run_cpu(args: list[str], cache: Path | str) -> tuple[float, float, float]:
     """(CPU s, wall s, peak MiB of the largest process) of ``fourarc args`` in a fresh process, ``cache``
-    its FOURARC_CACHE."""
+    its FOURARC_CACHE (a folder, or ``"off"``: nothing read or written)."""
     start = time.perf_counter()
     proc = subprocess.Popen([*fourarc_command(), *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                             env={**ENV, "FOURARC_CACHE": str(cache)})
@@ -46,10 +46,11 @@ def run_cpu(args: list[str], cache: Path) -> tuple[float, float, float]:
     return usage.ru_utime + usage.ru_stime, wall, usage.ru_maxrss / 1024.0
 
 
-def median_run(args: list[str], repeats: int, cache: Path | None = None, fresh: Path | None = None
+def median_run(args: list[str], repeats: int, cache: Path | str | None = None, fresh: Path | None = None
                ) -> tuple[float, float, float]:
     """Median CPU and wall of ``repeats`` runs, and the largest peak memory: with the one ``cache``
-    folder, or each with an empty folder of its own under ``fresh`` (a design not seen before)."""
+    (a folder, or ``"off"``), or each with an empty folder of its own under ``fresh`` (a design not seen
+    before)."""
     runs = []
     for k in range(repeats):
         folder = cache if fresh is None else Path(tempfile.mkdtemp(prefix=f"cache-{k}-", dir=fresh))
@@ -59,7 +60,8 @@ def median_run(args: list[str], repeats: int, cache: Path | None = None, fresh: 
 
 def run(repeats: int = 5) -> dict[str, tuple[float, float, float]]:
     """{row: (median CPU s, median wall s, peak MiB)} for `design --json` and `print`, each on a design
-    seen before (the issue's warm rows) and on a new one."""
+    seen before (the issue's warm rows) and on a new one; the new design's `design --json` runs with
+    the cache off (FOURARC_CACHE=off: every result computed, nothing written), issue #26's goal row."""
     design = ["design", "--json"]
     out = {}
     with tempfile.TemporaryDirectory(prefix="fourarc-bench-cli-") as tmp:
@@ -67,7 +69,7 @@ def run(repeats: int = 5) -> dict[str, tuple[float, float, float]]:
         fresh.mkdir()
         run_cpu(design, cache)  # warm: the bytecode cache written, the design's results kept
         out["fourarc design --json"] = median_run(design, repeats, cache)
-        out["fourarc design --json, new design"] = median_run(design, repeats, fresh=fresh)
+        out["fourarc design --json, new (cache off)"] = median_run(design, repeats, "off")
         build = ["print", "--out", str(Path(tmp) / "build")]
         run_cpu(build, cache)  # warm: the folders exist, the meshes are kept, the files in the OS's cache
         out["fourarc print (whole process, warm)"] = median_run(build, max(1, repeats // 2), cache)
