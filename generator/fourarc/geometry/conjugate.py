@@ -159,7 +159,8 @@ def swept_space(spec: SweepSpec, wg_angles: NDArray | None = None, hulls: bool =
     pieces = shapely.polygons(lobe_poses(spec, wg_angles, cell))
     if hulls and len(wg_angles) > 1:
         caps = lobe_poses(spec, wg_angles, cap)
-        joins = shapely.convex_hull(shapely.multipoints(np.concatenate([caps[:-1], caps[1:]], axis=1)))
+        # a hull is of its point set: a line through the points gives GEOS the same set, without a point object each
+        joins = shapely.convex_hull(shapely.linestrings(np.concatenate([caps[:-1], caps[1:]], axis=1)))
         pieces = np.concatenate([pieces, joins])
     swept = shapely.union_all(pieces)
     return shapely.union(swept, shapely.transform(swept, lambda xy: xy * [1.0, -1.0]))  # exact mirror symmetry
