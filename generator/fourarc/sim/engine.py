@@ -71,6 +71,8 @@ _CHUNK = 30
 _WORKERS = min(4, os.cpu_count() or 1)
 #: A point this close to a surface lies on it (mm).
 _ON_SURFACE = 1e-7
+#: Rounding allowance of a bound on a placed cell's radius, mm (its floats against the placed vertices').
+_BOUND_SLACK = 1e-9
 
 
 @dataclass(frozen=True)
@@ -252,18 +254,26 @@ def nominal_check(design: Design, steps: int, mesh: str = MeshName.CIRCULAR) -> 
     segment = np.zeros(s_all.shape, dtype=int)
     pending = []  # per chunk, every candidate pair, for the distances should nothing intersect
     touches = False
+    margin = 2.0 * CONTACT_MM
+    local_reach = float(np.hypot(b.cell.polygon[:, 0], b.cell.polygon[:, 1]).max())
     for lo in range(0, steps, _CHUNK):
         ph, sc = phi[lo:lo + _CHUNK], s_all[lo:lo + _CHUNK]
         points, normals, seg = b.line.frame(sc.ravel())
-        cells = teeth_mod.place(b.cell.polygon, points, normals).reshape(sc.shape + b.cell.polygon.shape)
-        ref = np.arctan2(points[:, 1], points[:, 0]).reshape(sc.shape) + ph[:, None]
         segment[lo:lo + _CHUNK] = seg.reshape(sc.shape)
-        step, tooth_k, j = _pairs(b, ref, cells, ph, cell_radius, 2.0 * CONTACT_MM)
-        if not step.size:
+        # only the teeth that may reach the ring are placed (|P| + the cell's outermost local point bounds
+        # a placed vertex's radius), each a step of its own for _pairs: their pairs, in the same order
+        frame = np.flatnonzero(np.hypot(points[:, 0], points[:, 1]) + local_reach
+                               >= b.tip_radius - margin - _BOUND_SLACK)
+        points, normals, frame_phi = points[frame], normals[frame], ph[frame // b.zf]
+        cells = teeth_mod.place(b.cell.polygon, points, normals)
+        ref = np.arctan2(points[:, 1], points[:, 0]) + frame_phi
+        pick, _, j = _pairs(b, ref[:, None], cells[:, None], frame_phi, cell_radius, margin)
+        if not pick.size:
             continue
+        step, tooth_k = np.divmod(frame[pick], b.zf)
         back = (ph[step] - 2.0 * math.pi * j / b.zc)[:, None]  # turns tooth j's frame onto tooth 0's
-        local = rotate(cells[step, tooth_k], back)
-        pending.append((cells[step, tooth_k], j, ph[step]))
+        local = rotate(cells[pick], back)
+        pending.append((cells[pick], j, ph[step]))
         x, y = local[..., 0], local[..., 1]  # per coordinate: numpy reduces a strided middle axis slowly
         near = np.flatnonzero((x.min(axis=1) <= box_hi[0]) & (x.max(axis=1) >= box_lo[0])
                               & (y.min(axis=1) <= box_hi[1]) & (y.max(axis=1) >= box_lo[1]))
@@ -272,8 +282,8 @@ def nominal_check(design: Design, steps: int, mesh: str = MeshName.CIRCULAR) -> 
             continue
         touches = True
         # the overlaps and depths of the pairs that meet, as simulate measures them (its frame, its numbers)
-        frames = step[hit] * b.zf + tooth_k[hit]
-        inter = shapely.intersection(shapely.polygons(cells[step[hit], tooth_k[hit]]),
+        frames = pick[hit]
+        inter = shapely.intersection(shapely.polygons(cells[frames]),
                                      shapely.polygons(_tooth_geoms(b, tooth.polygon, j[hit], ph[step[hit]])))
         pen = _depth(inter, shapely.linestrings(teeth_mod.place(b.cell.surface, points[frames], normals[frames])),
                      shapely.linestrings(_tooth_geoms(b, tooth.surface, j[hit], ph[step[hit]])))
