@@ -162,3 +162,37 @@ def test_conjugate_designs_mesh_across_sizes(zf, diff, df, lam, form):
     assert sim.teeth_in_contact.min() >= 1
     reference = math.degrees(2 * d.inputs["clearance"] / d.cam.R) * 60
     assert reference <= sim.backlash_arcmin.min() and sim.backlash_arcmin.max() <= 1.3 * reference
+
+
+@pytest.mark.parametrize("overrides", [{}, {"tooth": "involute", "addendum_flex": 1.2}])
+def test_overlap_depths_measured_on_short_runs_are_the_whole_surfaces_floats(overrides, monkeypatch):
+    """_depth measures each overlap vertex against the run of the other surface near its pair
+    (engine._surface_distance): on the default design's slivers (all near) and on an interfering
+    involute design (vertices 0.39 mm deep, measured again on the whole surface) every pair's depth is
+    the float the whole-surface distances give."""
+    from fourarc.sim import engine
+
+    def whole(inter, surf_a, surf_b):
+        coords, index = shapely.get_coordinates(inter, return_index=True)
+        pts = shapely.points(coords)
+        da = shapely.distance(pts, shapely.linestrings(surf_a)[index])
+        db = shapely.distance(pts, shapely.linestrings(surf_b)[index])
+        out = np.zeros(inter.size)
+        value = np.maximum(np.where(da < engine._ON_SURFACE, db, 0.0), np.where(db < engine._ON_SURFACE, da, 0.0))
+        np.maximum.at(out, index, value)
+        return out
+
+    seen = []
+    short = engine._depth
+
+    def both(inter, surf_a, surf_b):
+        got = short(inter, surf_a, surf_b)
+        assert np.array_equal(got, whole(inter, surf_a, surf_b))
+        seen.append(got)
+        return got
+
+    monkeypatch.setattr(engine, "_depth", both)
+    check = engine.nominal_check(Design(validate(overrides)), 120)
+    deepest = max(float(s.max()) for s in seen)
+    assert deepest == check.max_penetration
+    assert (deepest > engine._NEAR_MM) == bool(overrides)  # the whole-surface branch is taken where it is deep

@@ -285,8 +285,8 @@ def nominal_check(design: Design, steps: int, mesh: str = MeshName.CIRCULAR) -> 
         frames = pick[hit]
         inter = shapely.intersection(shapely.polygons(cells[frames]),
                                      shapely.polygons(_tooth_geoms(b, tooth.polygon, j[hit], ph[step[hit]])))
-        pen = _depth(inter, shapely.linestrings(teeth_mod.place(b.cell.surface, points[frames], normals[frames])),
-                     shapely.linestrings(_tooth_geoms(b, tooth.surface, j[hit], ph[step[hit]])))
+        pen = _depth(inter, teeth_mod.place(b.cell.surface, points[frames], normals[frames]),
+                     _tooth_geoms(b, tooth.surface, j[hit], ph[step[hit]]))
         np.maximum.at(depth, (lo + step[hit], tooth_k[hit]), pen)
     gap = math.nan
     if not touches:
@@ -387,7 +387,7 @@ def measure_pairs(a_polygons: NDArray, a_surfaces: NDArray, b_polygons: NDArray,
     if hit.size:
         inter = shapely.intersection(A[hit], B[hit])
         area[hit] = shapely.area(inter)
-        depth[hit] = _depth(inter, shapely.linestrings(a_surfaces[hit]), shapely.linestrings(b_surfaces[hit]))
+        depth[hit] = _depth(inter, a_surfaces[hit], b_surfaces[hit])
     return depth, area, dist
 
 
@@ -398,17 +398,57 @@ def _depth(inter: NDArray, surf_a: NDArray, surf_b: NDArray) -> NDArray:
     crossings (depth 0) and points on cuts; a point on A's surface counts by
     its distance to B's surface and vice versa. Exactly touching flanks leave
     slivers whose vertices all lie on both surfaces to within the sampling's
-    sagitta: area, but no depth.
+    sagitta: area, but no depth. ``surf_a``, ``surf_b``: the pairs' surface polylines, (M, m, 2).
     """
     coords, index = shapely.get_coordinates(inter, return_index=True)
     out = np.zeros(inter.size)
     if index.size:
         pts = shapely.points(coords)
-        da = shapely.distance(pts, surf_a[index])
-        db = shapely.distance(pts, surf_b[index])
+        lo = np.full((inter.size, 2), np.inf)
+        hi = np.full((inter.size, 2), -np.inf)
+        np.minimum.at(lo, index, coords)
+        np.maximum.at(hi, index, coords)
+        da = _surface_distance(pts, index, lo, hi, surf_a)
+        db = _surface_distance(pts, index, lo, hi, surf_b)
         value = np.maximum(np.where(da < _ON_SURFACE, db, 0.0), np.where(db < _ON_SURFACE, da, 0.0))
         np.maximum.at(out, index, value)
     return out
+
+
+#: An overlap vertex is first measured against the run of its surface's segments that come within
+#: this of its pair's overlap box, mm (the whole surface only when that run is farther).
+_NEAR_MM = 0.05
+
+
+def _surface_distance(pts: NDArray, index: NDArray, lo: NDArray, hi: NDArray, surf: NDArray) -> NDArray:
+    """``shapely.distance(pts, linestrings(surf)[index])``, the same floats, mostly on short runs.
+
+    Pair i's run is its surface's vertices from the first to the last segment whose box comes within
+    :data:`_NEAR_MM` of the box [lo_i, hi_i] of its points. A point within _NEAR_MM of the surface has
+    its nearest segment in that run, so GEOS's minimum over the run's segments is its minimum over
+    the surface; a point farther than that from the run is farther from the surface too, and is
+    measured again against the whole of it.
+    """
+    grow = _NEAR_MM * (1.0 + 1e-9) + 1e-12  # rounding: the run holds every segment within _NEAR_MM
+    a, b = surf[:, :-1], surf[:, 1:]
+    near = ((np.minimum(a[..., 0], b[..., 0]) <= hi[:, None, 0] + grow)
+            & (np.maximum(a[..., 0], b[..., 0]) >= lo[:, None, 0] - grow)
+            & (np.minimum(a[..., 1], b[..., 1]) <= hi[:, None, 1] + grow)
+            & (np.maximum(a[..., 1], b[..., 1]) >= lo[:, None, 1] - grow))
+    segments = near.shape[1]
+    some = near.any(axis=1)  # a pair without points has no near segment: its whole (unused) surface
+    first = np.where(some, np.argmax(near, axis=1), 0)
+    last = np.where(some, segments - 1 - np.argmax(near[:, ::-1], axis=1), segments - 1)
+    count = last - first + 2
+    owner = np.repeat(np.arange(len(surf)), count)
+    start = np.cumsum(count) - count
+    vertex = first[owner] + np.arange(owner.size) - start[owner]
+    run = shapely.linestrings(surf[owner, vertex], indices=owner)
+    d = shapely.distance(pts, run[index])
+    far = np.flatnonzero(d > _NEAR_MM)
+    if far.size:
+        d[far] = shapely.distance(pts[far], shapely.linestrings(surf[index[far]]))
+    return d
 
 
 # -- as printed: backlash ----------------------------------------------------------
