@@ -42,7 +42,6 @@ import dataclasses
 import math
 import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -72,6 +71,8 @@ _CHUNK = 30
 _WORKERS = min(4, os.cpu_count() or 1)
 #: A point this close to a surface lies on it (mm).
 _ON_SURFACE = 1e-7
+#: Rounding allowance of a bound on a placed cell's radius, mm (its floats against the placed vertices').
+_BOUND_SLACK = 1e-9
 
 
 @dataclass(frozen=True)
@@ -175,6 +176,8 @@ def simulate(design: Design, steps: int = 360, cam: str = "fourarc", start: floa
 
     starts = list(range(0, steps, _CHUNK))
     chunks: dict[int, dict[str, NDArray]] = {}
+    from concurrent.futures import ThreadPoolExecutor  # simulate's threads: the design check has none
+
     # shapely's vectorised calls release the GIL: chunks run side by side on the cores
     with ThreadPoolExecutor(max_workers=max(1, min(_WORKERS, len(starts)))) as pool:
         for lo, chunk in zip(starts, pool.map(run, starts)):
@@ -251,18 +254,26 @@ def nominal_check(design: Design, steps: int, mesh: str = MeshName.CIRCULAR) -> 
     segment = np.zeros(s_all.shape, dtype=int)
     pending = []  # per chunk, every candidate pair, for the distances should nothing intersect
     touches = False
+    margin = 2.0 * CONTACT_MM
+    local_reach = float(np.hypot(b.cell.polygon[:, 0], b.cell.polygon[:, 1]).max())
     for lo in range(0, steps, _CHUNK):
         ph, sc = phi[lo:lo + _CHUNK], s_all[lo:lo + _CHUNK]
         points, normals, seg = b.line.frame(sc.ravel())
-        cells = teeth_mod.place(b.cell.polygon, points, normals).reshape(sc.shape + b.cell.polygon.shape)
-        ref = np.arctan2(points[:, 1], points[:, 0]).reshape(sc.shape) + ph[:, None]
         segment[lo:lo + _CHUNK] = seg.reshape(sc.shape)
-        step, tooth_k, j = _pairs(b, ref, cells, ph, cell_radius, 2.0 * CONTACT_MM)
-        if not step.size:
+        # only the teeth that may reach the ring are placed (|P| + the cell's outermost local point bounds
+        # a placed vertex's radius), each a step of its own for _pairs: their pairs, in the same order
+        frame = np.flatnonzero(np.hypot(points[:, 0], points[:, 1]) + local_reach
+                               >= b.tip_radius - margin - _BOUND_SLACK)
+        points, normals, frame_phi = points[frame], normals[frame], ph[frame // b.zf]
+        cells = teeth_mod.place(b.cell.polygon, points, normals)
+        ref = np.arctan2(points[:, 1], points[:, 0]) + frame_phi
+        pick, _, j = _pairs(b, ref[:, None], cells[:, None], frame_phi, cell_radius, margin)
+        if not pick.size:
             continue
+        step, tooth_k = np.divmod(frame[pick], b.zf)
         back = (ph[step] - 2.0 * math.pi * j / b.zc)[:, None]  # turns tooth j's frame onto tooth 0's
-        local = rotate(cells[step, tooth_k], back)
-        pending.append((cells[step, tooth_k], j, ph[step]))
+        local = rotate(cells[pick], back)
+        pending.append((cells[pick], j, ph[step]))
         x, y = local[..., 0], local[..., 1]  # per coordinate: numpy reduces a strided middle axis slowly
         near = np.flatnonzero((x.min(axis=1) <= box_hi[0]) & (x.max(axis=1) >= box_lo[0])
                               & (y.min(axis=1) <= box_hi[1]) & (y.max(axis=1) >= box_lo[1]))
@@ -271,11 +282,11 @@ def nominal_check(design: Design, steps: int, mesh: str = MeshName.CIRCULAR) -> 
             continue
         touches = True
         # the overlaps and depths of the pairs that meet, as simulate measures them (its frame, its numbers)
-        frames = step[hit] * b.zf + tooth_k[hit]
-        inter = shapely.intersection(shapely.polygons(cells[step[hit], tooth_k[hit]]),
+        frames = pick[hit]
+        inter = shapely.intersection(shapely.polygons(cells[frames]),
                                      shapely.polygons(_tooth_geoms(b, tooth.polygon, j[hit], ph[step[hit]])))
-        pen = _depth(inter, shapely.linestrings(teeth_mod.place(b.cell.surface, points[frames], normals[frames])),
-                     shapely.linestrings(_tooth_geoms(b, tooth.surface, j[hit], ph[step[hit]])))
+        pen = _depth(inter, teeth_mod.place(b.cell.surface, points[frames], normals[frames]),
+                     _tooth_geoms(b, tooth.surface, j[hit], ph[step[hit]]))
         np.maximum.at(depth, (lo + step[hit], tooth_k[hit]), pen)
     gap = math.nan
     if not touches:
@@ -376,7 +387,7 @@ def measure_pairs(a_polygons: NDArray, a_surfaces: NDArray, b_polygons: NDArray,
     if hit.size:
         inter = shapely.intersection(A[hit], B[hit])
         area[hit] = shapely.area(inter)
-        depth[hit] = _depth(inter, shapely.linestrings(a_surfaces[hit]), shapely.linestrings(b_surfaces[hit]))
+        depth[hit] = _depth(inter, a_surfaces[hit], b_surfaces[hit])
     return depth, area, dist
 
 
@@ -387,17 +398,57 @@ def _depth(inter: NDArray, surf_a: NDArray, surf_b: NDArray) -> NDArray:
     crossings (depth 0) and points on cuts; a point on A's surface counts by
     its distance to B's surface and vice versa. Exactly touching flanks leave
     slivers whose vertices all lie on both surfaces to within the sampling's
-    sagitta: area, but no depth.
+    sagitta: area, but no depth. ``surf_a``, ``surf_b``: the pairs' surface polylines, (M, m, 2).
     """
     coords, index = shapely.get_coordinates(inter, return_index=True)
     out = np.zeros(inter.size)
     if index.size:
         pts = shapely.points(coords)
-        da = shapely.distance(pts, surf_a[index])
-        db = shapely.distance(pts, surf_b[index])
+        lo = np.full((inter.size, 2), np.inf)
+        hi = np.full((inter.size, 2), -np.inf)
+        np.minimum.at(lo, index, coords)
+        np.maximum.at(hi, index, coords)
+        da = _surface_distance(pts, index, lo, hi, surf_a)
+        db = _surface_distance(pts, index, lo, hi, surf_b)
         value = np.maximum(np.where(da < _ON_SURFACE, db, 0.0), np.where(db < _ON_SURFACE, da, 0.0))
         np.maximum.at(out, index, value)
     return out
+
+
+#: An overlap vertex is first measured against the run of its surface's segments that come within
+#: this of its pair's overlap box, mm (the whole surface only when that run is farther).
+_NEAR_MM = 0.05
+
+
+def _surface_distance(pts: NDArray, index: NDArray, lo: NDArray, hi: NDArray, surf: NDArray) -> NDArray:
+    """``shapely.distance(pts, linestrings(surf)[index])``, the same floats, mostly on short runs.
+
+    Pair i's run is its surface's vertices from the first to the last segment whose box comes within
+    :data:`_NEAR_MM` of the box [lo_i, hi_i] of its points. A point within _NEAR_MM of the surface has
+    its nearest segment in that run, so GEOS's minimum over the run's segments is its minimum over
+    the surface; a point farther than that from the run is farther from the surface too, and is
+    measured again against the whole of it.
+    """
+    grow = _NEAR_MM * (1.0 + 1e-9) + 1e-12  # rounding: the run holds every segment within _NEAR_MM
+    a, b = surf[:, :-1], surf[:, 1:]
+    near = ((np.minimum(a[..., 0], b[..., 0]) <= hi[:, None, 0] + grow)
+            & (np.maximum(a[..., 0], b[..., 0]) >= lo[:, None, 0] - grow)
+            & (np.minimum(a[..., 1], b[..., 1]) <= hi[:, None, 1] + grow)
+            & (np.maximum(a[..., 1], b[..., 1]) >= lo[:, None, 1] - grow))
+    segments = near.shape[1]
+    some = near.any(axis=1)  # a pair without points has no near segment: its whole (unused) surface
+    first = np.where(some, np.argmax(near, axis=1), 0)
+    last = np.where(some, segments - 1 - np.argmax(near[:, ::-1], axis=1), segments - 1)
+    count = last - first + 2
+    owner = np.repeat(np.arange(len(surf)), count)
+    start = np.cumsum(count) - count
+    vertex = first[owner] + np.arange(owner.size) - start[owner]
+    run = shapely.linestrings(surf[owner, vertex], indices=owner)
+    d = shapely.distance(pts, run[index])
+    far = np.flatnonzero(d > _NEAR_MM)
+    if far.size:
+        d[far] = shapely.distance(pts[far], shapely.linestrings(surf[index[far]]))
+    return d
 
 
 # -- as printed: backlash ----------------------------------------------------------
