@@ -69,6 +69,8 @@ PEAK_SPAN = 0.05
 SMOOTH_LEVELS = 2
 #: A vertex of a sector's outline turning more than this (deg) is a corner, not a polygon of a round.
 SHARP_DEG = 30.0
+#: Surface points per block in :func:`_surface_peak` (a block's distance table is this many rows by all points).
+PEAK_ROWS = 32
 #: Points on a rim circle inside a sector at which its stress is read (a few microns apart).
 RIM_SAMPLES = 2001
 
@@ -534,11 +536,25 @@ def _load_patch(design: Design, model: Elastic, K: sp.spmatrix, point: NDArray, 
 def _surface_peak(points: NDArray, values: NDArray, span: float) -> float:
     """The largest of the surface ``values`` each averaged over the surface nodes within ``span`` mm of it:
     a peak spread over a fillet, not one node's (a node where the smoothed outline still bends sharply
-    would otherwise set it, and move as the mesh does)."""
-    from scipy.spatial import cKDTree
+    would otherwise set it, and move as the mesh does).
 
-    near = cKDTree(points).query_ball_point(points, span)
-    return float(max(values[k].mean() for k in near))
+    Every neighbourhood's sum is one matrix product (rows of :data:`PEAK_ROWS` points at a time); only the
+    neighbourhoods whose mean comes within round-off of the largest are then averaged one by one, with
+    ``mean`` in index order, so the result is the same float as averaging every neighbourhood that way."""
+    span2 = span * span
+    scale = float(np.abs(values).max())
+    x, y = np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1])
+    means, rows = [], []
+    for start in range(0, len(points), PEAK_ROWS):
+        dx, dy = x[start:start + PEAK_ROWS, None] - x, y[start:start + PEAK_ROWS, None] - y
+        near = dx * dx + dy * dy <= span2  # the pairs cKDTree's ball query keeps (its sum, in its order)
+        mean = (near.astype(float) @ values) / near.sum(axis=1)
+        keep = mean >= mean.max() - 1e-9 * scale  # far above the sums' round-off
+        means.append(mean[keep])
+        rows.append(near[keep])
+    mean, near = np.concatenate(means), np.concatenate(rows)
+    close = mean >= mean.max() - 1e-9 * scale
+    return float(max(values[row].mean() for row in near[close]))
 
 
 def _clear_of_cuts(points: NDArray, cuts: tuple[float, float], margin: float) -> NDArray:
