@@ -39,7 +39,7 @@ from numpy.typing import NDArray
 from ..geometry import outlines
 from ..geometry.design import Design
 from .contact import Contacts
-from .fe import Elastic, Grading, mesh_polygons, normal_penalty, patch_operator, solve_columns, splu
+from .fe import Elastic, Grading, mesh_polygons, normal_penalty, patch_operator, probes, solve_columns, splu
 
 #: Cam contact patches round the band's inner face (4 degrees each): each costs one FE solve.
 CAM_PATCHES = 90
@@ -586,5 +586,5 @@ def _rim_samples(model: Elastic, vm: NDArray, circles: tuple[float, ...], cuts: 
         at = rc * np.stack([np.cos(a), np.sin(a)], -1)
         at = at[_clear_of_cuts(at, cuts, margin)]
         points.append(at)
-        values.append(Basis(model.mesh, ElementTriP2()).probes(at.T) @ vm)
+        values.append(probes(Basis(model.mesh, ElementTriP2()), at.T) @ vm)
     return np.concatenate(points), np.concatenate(values)

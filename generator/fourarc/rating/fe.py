@@ -250,6 +250,60 @@ class Elastic:
         return vm, 0.5 * (sxx + syy) + np.sqrt((0.5 * (sxx - syy)) ** 2 + sxy ** 2)
 
 
+def find_elements(mesh: MeshTri, x: NDArray) -> NDArray:
+    """The element holding each point of ``x`` (2, n): of the elements whose bounding boxes hold the point
+    (found on a grid of cells about the median element's size), the one whose reference coordinates are
+    inside (skfem's test, to the same eps); the nearest centroid first, as skfem's ``element_finder`` takes
+    them. It needs no k-d tree (scipy.spatial, a tenth of a second to import). ValueError for a point
+    outside the mesh, as skfem's."""
+    corners = mesh.p[:, mesh.t]  # (2, 3, elements)
+    low, high = corners.min(axis=1), corners.max(axis=1)
+    size = float(np.median((high - low).max(axis=0)))
+    origin = low.min(axis=1)
+    c0, c1 = np.floor((low - origin[:, None]) / size).astype(int), np.floor((high - origin[:, None]) / size).astype(int)
+    span = c1 - c0 + 1
+    rows = int(c1[1].max()) + 2
+    # every (cell, element) pair of an element's bounding box, sorted by cell
+    element = np.repeat(np.arange(mesh.t.shape[1]), span[0] * span[1])
+    k = np.arange(element.size) - np.repeat(np.cumsum(span[0] * span[1]) - span[0] * span[1], span[0] * span[1])
+    cell = (c0[0, element] + k // span[1, element]) * rows + c0[1, element] + k % span[1, element]
+    order = np.argsort(cell, kind="stable")
+    cell, element = cell[order], element[order]
+    g = np.floor((x - origin[:, None]) / size).astype(int)
+    at = g[0] * rows + g[1]
+    lo, hi = np.searchsorted(cell, at, side="left"), np.searchsorted(cell, at, side="right")
+    lo = np.where((g >= 0).all(axis=0) & (g[1] < rows), lo, hi)  # off the grid: no candidates
+    counts = hi - lo
+    point = np.repeat(np.arange(x.shape[1]), counts)
+    element = element[np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts - lo, counts)]
+    mapping = mesh._mapping()
+    X = np.einsum("ijk,jk->ik", mapping.invA[:, :, element], x[:, point] - mapping.b[:, element])
+    eps = np.finfo(X.dtype).eps
+    inside = (X[0] >= -eps) & (X[1] >= -eps) & (1 - X[0] - X[1] >= -2 * eps)
+    point, element = point[inside], element[inside]
+    centre = corners.mean(axis=1)
+    gap = np.hypot(x[0, point] - centre[0, element], x[1, point] - centre[1, element])
+    first = np.lexsort((gap, point))  # per point, the nearest centroid among the elements that hold it
+    point, element = point[first], element[first]
+    keep = np.concatenate([[True], point[1:] != point[:-1]]) if point.size else np.zeros(0, bool)
+    if int(keep.sum()) != x.shape[1]:
+        raise ValueError("Point is outside of the mesh.")
+    return element[keep]
+
+
+def probes(basis: Basis, x: NDArray) -> sp.coo_matrix:
+    """skfem's :meth:`Basis.probes` (the matrix that interpolates a field of ``basis`` at the points
+    ``x`` (2, n)) on the elements :func:`find_elements` finds: the same rows, term for term."""
+    cells = find_elements(basis.mesh, x)
+    pts = basis.mapping.invF(x[:, :, np.newaxis], tind=cells)
+    phis = np.array([basis.elem.gbasis(basis.mapping, pts, k, tind=cells)[0]
+                     for k in range(basis.Nbfun)]).flatten()
+    comp = int(np.prod(basis._base_tensor_order))
+    rows = np.tile(np.arange(comp * x.shape[1], dtype=np.int32), basis.Nbfun)
+    cols = basis.element_dofs[:, np.tile(cells, comp)].flatten()
+    return sp.coo_matrix((phis, (rows, cols)), shape=(comp * x.shape[1], basis.N))
+
+
 def splu(K: sp.spmatrix) -> spla.SuperLU:
     """LU of a symmetric FE stiffness matrix with a symmetric fill-reducing order (minimum degree
     on K^T + K: half the fill and a fifth of the solve time of the default column order)."""
