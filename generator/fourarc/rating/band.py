@@ -62,14 +62,14 @@ CUT_MARGIN = 0.3
 #: finer mesh would resolve more and more); at 0.025 module each arc and its facet become one smoothed vertex.
 ROOT_SPACING = 0.025
 #: The root stress is a surface node's averaged with its neighbours within this many modules (a fillet's
-#: peak, not one node's: :func:`_surface_peak`).
+#: peak, not one node's: :func:`_surface_peaks`).
 PEAK_SPAN = 0.05
 #: Four-point subdivisions of a sector's outline over its tooth roots (:func:`smooth_polygon`): the
 #: fillets' polygon corners then turn by a quarter of what they did.
 SMOOTH_LEVELS = 2
 #: A vertex of a sector's outline turning more than this (deg) is a corner, not a polygon of a round.
 SHARP_DEG = 30.0
-#: Surface points per block in :func:`_surface_peak` (a block's distance table is this many rows by all points).
+#: Surface points per block in :func:`_surface_peaks` (a block's distance table is this many rows by all points).
 PEAK_ROWS = 32
 #: Points on a rim circle inside a sector at which its stress is read (a few microns apart).
 RIM_SAMPLES = 2001
@@ -516,14 +516,15 @@ def _load_patch(design: Design, model: Elastic, K: sp.spmatrix, point: NDArray, 
     clear = _clear_of_cuts(surface, cuts, CUT_MARGIN * m)
     in_root = clear & (into_tooth >= -0.1 * m) & (into_tooth <= 0.3 * m)
     rim_points, rim_values = _rim_samples(model, vm, rim_circles, cuts, CUT_MARGIN * m)
-    root, rim = np.zeros(len(targets)), np.zeros(len(targets))
+    rim = np.zeros(len(targets))
+    reach = 3.0 * radius + 0.25 * m
+    picks = np.zeros((len(surface), len(targets)), bool)
     for j, (at, _) in enumerate(targets):
-        reach = 3.0 * radius + 0.25 * m
         away = np.linalg.norm(surface - at, axis=1) > reach
-        pick = away & in_root if np.any(away & in_root) else away & in_tooth & clear
-        root[j] = _surface_peak(surface[pick], principal[model.boundary_nodes[pick], j], PEAK_SPAN * m)
+        picks[:, j] = away & in_root if np.any(away & in_root) else away & in_tooth & clear
         far = np.linalg.norm(rim_points - at, axis=1) > reach
         rim[j] = rim_values[far, j].max() if np.any(far) else 0.0
+    root = _surface_peaks(surface, principal[model.boundary_nodes], picks, PEAK_SPAN * m)
     u = U[:, 0]
     er = point / np.linalg.norm(point)
     disp = float((rows[0] @ u)[0])
@@ -533,28 +534,38 @@ def _load_patch(design: Design, model: Elastic, K: sp.spmatrix, point: NDArray, 
                         root_at=root[1:], rim_at=rim[1:])
 
 
-def _surface_peak(points: NDArray, values: NDArray, span: float) -> float:
-    """The largest of the surface ``values`` each averaged over the surface nodes within ``span`` mm of it:
-    a peak spread over a fillet, not one node's (a node where the smoothed outline still bends sharply
-    would otherwise set it, and move as the mesh does).
+def _surface_peaks(points: NDArray, values: NDArray, picks: NDArray, span: float) -> NDArray:
+    """For each column j, the largest of the surface ``values[:, j]`` at the ``picks[:, j]`` points, each
+    averaged over the picked points within ``span`` mm of it: a peak spread over a fillet, not one node's
+    (a node where the smoothed outline still bends sharply would otherwise set it, and move as the mesh does).
 
-    Every neighbourhood's sum is one matrix product (rows of :data:`PEAK_ROWS` points at a time); only the
-    neighbourhoods whose mean comes within round-off of the largest are then averaged one by one, with
-    ``mean`` in index order, so the result is the same float as averaging every neighbourhood that way."""
+    The neighbourhoods (distance squared <= span squared, the pairs a k-d tree's ball query keeps) are found
+    once for every point any column picks, :data:`PEAK_ROWS` rows of the distance table at a time, and every
+    column's sums are one sparse product; only the neighbourhoods whose mean comes within round-off of a
+    column's largest are then averaged one by one (``mean``, in point order), so each peak is the same float
+    as averaging every neighbourhood that way."""
+    used = np.flatnonzero(picks.any(axis=1))
+    x, y = np.ascontiguousarray(points[used, 0]), np.ascontiguousarray(points[used, 1])
     span2 = span * span
-    scale = float(np.abs(values).max())
-    x, y = np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1])
-    means, rows = [], []
-    for start in range(0, len(points), PEAK_ROWS):
+    blocks = []
+    for start in range(0, len(used), PEAK_ROWS):
         dx, dy = x[start:start + PEAK_ROWS, None] - x, y[start:start + PEAK_ROWS, None] - y
-        near = dx * dx + dy * dy <= span2  # the pairs cKDTree's ball query keeps (its sum, in its order)
-        mean = (near.astype(float) @ values) / near.sum(axis=1)
-        keep = mean >= mean.max() - 1e-9 * scale  # far above the sums' round-off
-        means.append(mean[keep])
-        rows.append(near[keep])
-    mean, near = np.concatenate(means), np.concatenate(rows)
-    close = mean >= mean.max() - 1e-9 * scale
-    return float(max(values[row].mean() for row in near[close]))
+        blocks.append(sp.csr_matrix(dx * dx + dy * dy <= span2))
+    near = sp.vstack(blocks, format="csr")
+    near.sort_indices()
+    mask, vals = picks[used], values[used]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        means = (near @ np.where(mask, vals, 0.0)) / (near @ mask.astype(float))
+    means = np.where(mask, means, -np.inf)
+    peaks = np.zeros(picks.shape[1])
+    for j in range(picks.shape[1]):
+        col = vals[:, j]
+        slack = 1e-9 * float(np.abs(col[mask[:, j]]).max())  # far above the sums' round-off
+        best = means[:, j].max()
+        peaks[j] = max(float(col[k[mask[k, j]]].mean())
+                       for k in (near.indices[near.indptr[i]:near.indptr[i + 1]]
+                                 for i in np.flatnonzero(means[:, j] >= best - slack)))
+    return peaks
 
 
 def _clear_of_cuts(points: NDArray, cuts: tuple[float, float], margin: float) -> NDArray:

@@ -767,7 +767,16 @@ def rate(design: Design, fast: bool = False, convergence: bool = True) -> dict[s
 
 
 def rate_with_model(design: Design, fast: bool = False, convergence: bool = True) -> tuple[dict[str, Any], Rating]:
-    """The JSON object and the :class:`Rating` behind it (for pictures)."""
+    """The JSON object and the :class:`Rating` behind it (for pictures). The reduced band runs on one BLAS
+    thread: its products are small, and a second thread only spins (0.4 s of CPU on the default design,
+    no wall time saved; the same floats)."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1 if fast else None, user_api="blas"):
+        return _rate_with_model(design, fast, convergence)
+
+
+def _rate_with_model(design: Design, fast: bool, convergence: bool) -> tuple[dict[str, Any], Rating]:
     res = FAST if fast else FULL
     rating = _rate(design, res, full=not fast)
     out = summary(design, rating)
