@@ -507,7 +507,6 @@ def _load_patch(design: Design, model: Elastic, K: sp.spmatrix, point: NDArray, 
     nodes = [model.nodes_near(at, radius) for at, _ in targets]
     rows = sp.vstack([patch_operator(model, n, d) for n, (_, d) in zip(nodes, targets)]).tocsr()
     U = solve_columns(splu(K), rows.T.toarray())  # one factorization, every loaded contact a column
-    vm, principal = model.nodal_stresses(U)
     m = design.mt
     surface = model.dof_points[model.boundary_nodes]
     rs = np.linalg.norm(surface, axis=1)
@@ -515,13 +514,18 @@ def _load_patch(design: Design, model: Elastic, K: sp.spmatrix, point: NDArray, 
     in_tooth = (rs > zone_radius) if teeth_outside else (rs < zone_radius)
     clear = _clear_of_cuts(surface, cuts, CUT_MARGIN * m)
     in_root = clear & (into_tooth >= -0.1 * m) & (into_tooth <= 0.3 * m)
-    rim_points, rim_values = _rim_samples(model, vm, rim_circles, cuts, CUT_MARGIN * m)
-    rim = np.zeros(len(targets))
     reach = 3.0 * radius + 0.25 * m
     picks = np.zeros((len(surface), len(targets)), bool)
     for j, (at, _) in enumerate(targets):
         away = np.linalg.norm(surface - at, axis=1) > reach
         picks[:, j] = away & in_root if np.any(away & in_root) else away & in_tooth & clear
+    rim_points, readers = _rim_samples(model, rim_circles, cuts, CUT_MARGIN * m)
+    # the stress only where it is read: the picked surface nodes and the rim's
+    read = np.union1d(model.boundary_nodes[picks.any(axis=1)], _rim_nodes(readers))
+    vm, principal = model.nodal_stresses(U, read)
+    rim_values = _rim_values(vm, readers)
+    rim = np.zeros(len(targets))
+    for j, (at, _) in enumerate(targets):
         far = np.linalg.norm(rim_points - at, axis=1) > reach
         rim[j] = rim_values[far, j].max() if np.any(far) else 0.0
     root = _surface_peaks(surface, principal[model.boundary_nodes], picks, PEAK_SPAN * m)
@@ -576,26 +580,38 @@ def _clear_of_cuts(points: NDArray, cuts: tuple[float, float], margin: float) ->
     return (half - np.abs(np.angle(np.exp(1j * (a - mid))))) * r > margin
 
 
-def _rim_samples(model: Elastic, vm: NDArray, circles: tuple[float, ...], cuts: tuple[float, float],
-                 margin: float) -> tuple[NDArray, NDArray]:
-    """Places on the rim ``circles`` clear of the ``cuts`` and the recovered von Mises stress there (one row
-    each, a column per load): a circle on the outline gives its surface nodes, one inside the body points
-    interpolated from the nodal field (P2; the circle must lie inside the body between the cuts)."""
+def _rim_samples(model: Elastic, circles: tuple[float, ...], cuts: tuple[float, float], margin: float
+                 ) -> tuple[NDArray, list[NDArray | sp.coo_matrix]]:
+    """Places on the rim ``circles`` clear of the ``cuts`` (one row each) and how to read a nodal field there
+    (:func:`_rim_values`): a circle on the outline gives its surface nodes, one inside the body points
+    interpolated from the nodal field (P2 probes; the circle must lie inside the body between the cuts)."""
     from skfem import Basis, ElementTriP2
 
     surface = model.boundary_nodes
     rs = np.linalg.norm(model.dof_points[surface], axis=1)
     tol = 1e-4 * float(rs.max())
-    points, values = [np.zeros((0, 2))], [np.zeros((0, vm.shape[1]))]
+    points, readers = [np.zeros((0, 2))], []
     for rc in circles:
         on = surface[(np.abs(rs - rc) < tol) & _clear_of_cuts(model.dof_points[surface], cuts, margin)]
         if on.size:
             points.append(model.dof_points[on])
-            values.append(vm[on])
+            readers.append(on)
             continue
         a = np.linspace(cuts[0], cuts[1], RIM_SAMPLES)
         at = rc * np.stack([np.cos(a), np.sin(a)], -1)
         at = at[_clear_of_cuts(at, cuts, margin)]
         points.append(at)
-        values.append(probes(Basis(model.mesh, ElementTriP2()), at.T) @ vm)
-    return np.concatenate(points), np.concatenate(values)
+        readers.append(probes(Basis(model.mesh, ElementTriP2()), at.T))
+    return np.concatenate(points), readers
+
+
+def _rim_nodes(readers: list[NDArray | sp.coo_matrix]) -> NDArray:
+    """The nodes whose field values the ``readers`` of :func:`_rim_samples` read."""
+    return np.unique(np.concatenate([np.zeros(0, int)] + [r if isinstance(r, np.ndarray) else r.col
+                                                         for r in readers]))
+
+
+def _rim_values(field: NDArray, readers: list[NDArray | sp.coo_matrix]) -> NDArray:
+    """The nodal ``field`` (nodes, k) at the places of :func:`_rim_samples`."""
+    return np.concatenate([np.zeros((0, field.shape[1]))]
+                          + [field[r] if isinstance(r, np.ndarray) else r @ field for r in readers])

@@ -222,23 +222,31 @@ class Elastic:
         """(elements, 6) node of each element's P2 nodes (the order of ElementTriP2's doflocs)."""
         return (self.basis.element_dofs[::2] // 2).T.copy()
 
-    def nodal_stresses(self, u: NDArray) -> tuple[NDArray, NDArray]:
+    def nodal_stresses(self, u: NDArray, at: NDArray | None = None) -> tuple[NDArray, NDArray]:
         """Recovered stress at every node (:attr:`dof_points`): von Mises and largest principal, MPa.
 
         Each element's stress at its own six nodes, averaged over the elements that share the node
         (nodal averaging, Zienkiewicz & Zhu, IJNME 24, 1987): at a free surface this is the surface
         stress, where an element's quadrature points sit inside by a fraction of its size (a peak
         taken there falls with the element size). ``u`` (ndofs,) or (ndofs, k): then (nodes, k) each.
+        ``at`` (node indices): only the elements touching them are evaluated; those nodes get the same
+        floats as without it (the same terms, summed in the same order), every other node NaN.
         """
         if u.ndim == 1:
-            vm, principal = self.nodal_stresses(u[:, None])
+            vm, principal = self.nodal_stresses(u[:, None], at)
             return vm[:, 0], principal[:, 0]
         lam, mu = self.lame
-        local = np.ascontiguousarray(np.moveaxis(u[self.basis.element_dofs], 0, 1))  # (elements, Nbfun, k)
-        exx, eyy, exy = (op @ local for op in self._node_strain_operators)  # (elements, 6, k)
+        element_nodes, element_dofs, ops = self._element_nodes, self.basis.element_dofs, self._node_strain_operators
+        if at is not None:
+            wanted = np.zeros(len(self.dof_points), bool)
+            wanted[at] = True
+            touch = wanted[element_nodes].any(axis=1)
+            element_nodes, element_dofs, ops = element_nodes[touch], element_dofs[:, touch], [op[touch] for op in ops]
+        local = np.ascontiguousarray(np.moveaxis(u[element_dofs], 0, 1))  # (elements, Nbfun, k)
+        exx, eyy, exy = (op @ local for op in ops)  # (elements, 6, k)
         tr_e = exx + eyy
-        nodes = self._element_nodes.ravel()
-        count = np.bincount(nodes, minlength=len(self.dof_points))[:, None]
+        nodes = element_nodes.ravel()
+        count = np.maximum(np.bincount(nodes, minlength=len(self.dof_points)), 1)[:, None]  # 1: nodes left out
 
         def mean(x: NDArray) -> NDArray:  # bincount adds in the same order as np.add.at, at a tenth of its CPU
             flat = x.reshape(-1, x.shape[-1])
@@ -247,7 +255,10 @@ class Elastic:
 
         sxx, syy, sxy = mean(lam * tr_e + 2 * mu * exx), mean(lam * tr_e + 2 * mu * eyy), mean(2 * mu * exy)
         vm = np.sqrt(sxx ** 2 - sxx * syy + syy ** 2 + 3 * sxy ** 2)
-        return vm, 0.5 * (sxx + syy) + np.sqrt((0.5 * (sxx - syy)) ** 2 + sxy ** 2)
+        principal = 0.5 * (sxx + syy) + np.sqrt((0.5 * (sxx - syy)) ** 2 + sxy ** 2)
+        if at is not None:
+            vm[~wanted], principal[~wanted] = np.nan, np.nan
+        return vm, principal
 
 
 def find_elements(mesh: MeshTri, x: NDArray) -> NDArray:
