@@ -114,16 +114,17 @@ def steepening(bore: NDArray, points: NDArray, force_dirs: NDArray, weights: NDA
     g = np.empty(samples)
     slope = np.empty(samples)
     w = weights / np.sum(weights)
-    for k, uk in enumerate(u):
-        pts = np.empty_like(points)
-        nrm = np.empty_like(points)
-        for i, (wp, wn) in enumerate(walks):
-            frac = min(uk / max(float(engagement[i]), 1e-9), 1.0) * (samples - 1)
-            j = min(int(frac), samples - 2)
-            t = frac - j
-            pts[i] = (1.0 - t) * wp[j] + t * wp[j + 1]
-            n = (1.0 - t) * wn[j] + t * wn[j + 1]
-            nrm[i] = n / np.linalg.norm(n)
+    # every push and tooth at once: tooth i is frac = min(u / engagement_i, 1) (samples - 1) along its walk
+    wp, wn = (np.stack([walk[c] for walk in walks]) if walks else np.zeros((0, samples, 2)) for c in (0, 1))
+    frac = np.minimum(u[:, None] / np.maximum(np.asarray(engagement, float), 1e-9)[None, :], 1.0) * (samples - 1)
+    j = np.minimum(frac.astype(int), samples - 2)  # frac >= 0: the truncation is the floor
+    t = (frac - j)[..., None]
+    tooth = np.arange(len(walks))[None, :]
+    at = (1.0 - t) * wp[tooth, j] + t * wp[tooth, j + 1]
+    n = (1.0 - t) * wn[tooth, j] + t * wn[tooth, j + 1]
+    unit = n / np.sqrt(n[..., 0] * n[..., 0] + n[..., 1] * n[..., 1])[..., None]  # what norm() sums for a pair
+    for k in range(samples):
+        pts, nrm = at[k], unit[k]
         g[k] = separation_per_torque(pts, nrm, weights, friction)
         er = pts / np.linalg.norm(pts, axis=1)[:, None]
         radial = -np.einsum("ij,ij->i", nrm, er)
