@@ -8,6 +8,7 @@ Prints a summary (or ``--json``: the object of :func:`fourarc.rating.model.rate`
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from . import EnvironmentFault, add_design_options, inputs_from
@@ -24,6 +25,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.fast:  # one BLAS thread, set before numpy loads OpenBLAS: an idle worker spins 0.1 s of CPU at start
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     from ..emit.report import to_json
     from ..geometry.design import Design
     from ..rating.model import rate_with_model
