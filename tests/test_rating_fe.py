@@ -205,3 +205,53 @@ def test_sector_stresses_converge_on_one_refinement(design):
     big = ring >= 0.5 * ring.max()
     assert np.max(np.abs(ring_fine[big] / ring[big] - 1.0)) < 0.03
     assert abs(ring_fine.max() / ring.max() - 1.0) < 0.03
+
+
+def test_find_elements_and_probes_are_skfems(plate):
+    """fe.find_elements picks the element skfem's k-d tree finder picks, and fe.probes is Basis.probes entry
+    for entry; both refuse a point outside the mesh."""
+    from skfem import Basis, ElementTriP2
+
+    from fourarc.rating.fe import find_elements, probes
+
+    rng = np.random.default_rng(3)
+    x = np.stack([rng.uniform(0.0, 4.0, 500), rng.uniform(0.0, 2.0, 500)])
+    x = x[:, np.hypot(x[0] - 1.0, x[1] - 1.0) > 0.45]  # clear of the hole (its polygon lies inside the circle)
+    finder = plate.mesh.element_finder()
+    np.testing.assert_array_equal(find_elements(plate.mesh, x), finder(*x))
+    basis = Basis(plate.mesh, ElementTriP2())
+    mine, theirs = probes(basis, x).tocsr(), basis.probes(x).tocsr()
+    assert (mine != theirs).nnz == 0 and mine.nnz == theirs.nnz
+    with pytest.raises(ValueError):
+        find_elements(plate.mesh, np.array([[5.0], [1.0]]))
+
+
+def test_nodal_stresses_at_some_nodes_are_the_same_floats(plate):
+    """Evaluating only the elements touching the asked nodes gives exactly the whole recovery's values there."""
+    u = np.random.default_rng(2).standard_normal((plate.ndofs, 5)) * 1e-3
+    vm, principal = plate.nodal_stresses(u)
+    at = plate.boundary_nodes[::3]
+    vm_at, principal_at = plate.nodal_stresses(u, at)
+    np.testing.assert_array_equal(vm_at[at], vm[at])
+    np.testing.assert_array_equal(principal_at[at], principal[at])
+    rest = np.setdiff1d(np.arange(len(plate.dof_points)), at)
+    assert np.isnan(vm_at[rest]).all() and np.isnan(principal_at[rest]).all()
+
+
+def test_surface_peaks_are_the_k_d_tree_neighbourhood_means():
+    """band._surface_peaks (one neighbour table, a sparse product, exact means only near the top) equals, float
+    for float, the largest mean over cKDTree ball neighbourhoods of each column's picked points."""
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(4)
+    t = np.sort(rng.uniform(0.0, 2.0 * math.pi, 900))
+    points = np.stack([np.cos(t), np.sin(t)], -1) * (5.0 + 0.3 * np.sin(7.0 * t))[:, None]
+    values = rng.standard_normal((900, 6)) + 3.0 * np.cos(3.0 * t)[:, None]
+    picks = rng.uniform(size=(900, 6)) > 0.3
+    picks[:, 0] = True
+    span = 0.08
+    peaks = band_mod._surface_peaks(points, values, picks, span)
+    for j in range(6):
+        p, v = points[picks[:, j]], values[picks[:, j], j]
+        near = cKDTree(p).query_ball_point(p, span)
+        assert peaks[j] == max(v[k].mean() for k in near)
