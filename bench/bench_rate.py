@@ -7,15 +7,12 @@ seconds, and the headline figures; no thresholds (issue 24's goals for the defau
 with its refinement at most 20 s and --fast at most 2 s of CPU, are read off this table). The last row is
 ``fourarc rate --fast --json`` as a whole process (its imports included, the median of max(K, 5) fresh processes,
 user + sys by wait4, the on-disk cache off: a cold computation; Python's bytecode cache on, as an
-installed package's is: :data:`bench_cli.ENV`).
+installed package's is: :func:`bench_cli.run_cpu`).
 """
 
 from __future__ import annotations
 
 import argparse
-import os
-import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -27,21 +24,7 @@ from fourarc.rating.model import rate
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_cli import ENV, fourarc_command  # noqa: E402
-
-
-def process_cpu(args: list[str], repeat: int) -> tuple[float, float]:
-    """Median (CPU s, wall s) of ``fourarc args`` in ``repeat`` fresh processes, the cache off (cold)."""
-    runs = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        proc = subprocess.Popen([*fourarc_command(), *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                env={**ENV, "FOURARC_CACHE": "off"})
-        _, status, usage = os.wait4(proc.pid, 0)
-        if status != 0:
-            raise SystemExit(f"bench: fourarc {' '.join(args)} failed: {proc.stderr.read().decode()[-400:]}")
-        runs.append((usage.ru_utime + usage.ru_stime, time.perf_counter() - start))
-    return statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs)
+from bench_cli import median_run, run_cpu  # noqa: E402
 
 
 def main() -> int:
@@ -68,8 +51,8 @@ def main() -> int:
         print(f"{label:<38} {cpu:7.2f} {best:7.2f} {out['rated_torque_Nm']:10.3f} {out['ratcheting_torque_Nm']:12.3f} "
               f"{out['stiffness_Nm_per_rad']['K1']:11.1f} {secant if secant is not None else 'n/a':>11} "
               f"{out['limited_by']:>20}", flush=True)
-    process_cpu(["rate", "--fast", "--json"], 1)  # warm: the bytecode cache written
-    cpu, wall = process_cpu(["rate", "--fast", "--json"], max(args.repeat, 5))
+    run_cpu(["rate", "--fast", "--json"], "off")  # warm: the bytecode cache written
+    cpu, wall, _ = median_run(["rate", "--fast", "--json"], max(args.repeat, 5), "off")
     print(f"{'fourarc rate --fast (whole process)':<38} {cpu:7.2f} {wall:7.2f}   (median of {max(args.repeat, 5)})",
           flush=True)
     return 0
