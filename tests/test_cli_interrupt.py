@@ -14,7 +14,7 @@ import pytest
 from fakes import fake_program
 
 from fourarc import files as files_mod
-from fourarc.cli import main
+from fourarc.cli import interruptible, main
 
 #: Plays OpenSCAD: writes "mesh <scad>" to its -o file; on call number $HANG (1-based) it records its
 #: pid in calls/hang.pid and sleeps instead, as a long render would.
@@ -155,7 +155,8 @@ def test_an_interrupt_during_the_swap_puts_every_old_folder_back(tmp_path, monke
         return moved
 
     monkeypatch.setattr(files_mod, "_swap_in", swap_then_ctrl_c)
-    with pytest.raises(KeyboardInterrupt):
+    # as a command runs it (cli.interruptible): a test run started in the background inherits SIGINT ignored
+    with pytest.raises(KeyboardInterrupt), interruptible():
         with files_mod.replaced_folders({a: frozenset({"f.txt"}), b: frozenset({"f.txt"})}) as stages:
             for stage in stages:
                 (stage / "f.txt").write_text("new")
