@@ -60,8 +60,8 @@ def test_every_example_renders_alone(tmp_path):
         k, (name, code) = k_code
         if not re.search(r"^\s*(?!echo|\w+\s*=)\w", code, re.M):
             return None  # echo and assignments only: nothing to render (the batch above ran it)
-        if "fourarc_assembly(" in code:
-            return None  # a preview of every part in place, not for F6 (the batch above evaluated it)
+        if re.search(r"\bfourarc_\w*assembly\(", code):
+            return None  # a preview of every part in place (cup or pancake), not for F6 (the batch above evaluated it)
         scad = tmp_path / f"example{k}.scad"
         scad.write_text(f"use <{LIBRARY}>\n{code}\n", encoding="utf-8")
         out = tmp_path / f"example{k}.{'dxf' if _is_2d(code) else 'stl'}"
