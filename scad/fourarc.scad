@@ -2934,7 +2934,7 @@ function _fa_pancake_cover_holes(d, hole_d) =
 // Arguments:
 //   design = from fourarc_design()
 // Example:
-//   difference() { circle(d = 60); fourarc_pancake_dynamic_bore(fourarc_design()); }
+//   difference() { circle(d = 120); fourarc_pancake_dynamic_bore(fourarc_design()); }
 module fourarc_pancake_dynamic_bore(d) { _fa_printed_bore(d, dynamic = true); }
 
 // Function&Module: fourarc_pancake_flex_ring()
