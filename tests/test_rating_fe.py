@@ -207,6 +207,53 @@ def test_sector_stresses_converge_on_one_refinement(design):
     assert abs(ring_fine.max() / ring.max() - 1.0) < 0.03
 
 
+def test_thinning_keeps_a_round_outside_the_zone():
+    """A chord of a thinned outline never cuts across a round: on a 0.2 mm fillet (a printed corner) spaced at
+    0.1 mm the kept vertices turn by at most the limit, where the spacing alone would cut about 29 deg at once."""
+    a = np.linspace(0.0, 0.5 * math.pi, 2001)
+    arc = 0.2 * np.stack([np.cos(a), np.sin(a)], -1)
+    loop = np.concatenate([arc, [[-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]]])  # closed by corners far off
+    spacing = np.full(len(loop), 0.1)
+
+    def widest(thin):  # the largest angle a kept chord of the arc subtends (deg)
+        on = thin[np.abs(np.linalg.norm(thin, axis=1) - 0.2) < 1e-9]
+        return math.degrees(np.diff(np.arctan2(on[:, 1], on[:, 0])).max())
+
+    assert widest(band_mod.thin_polygon(loop, spacing)) > 25.0
+    limit = math.radians(band_mod.THIN_TURN_DEG)
+    assert widest(band_mod.thin_polygon(loop, spacing, np.full(len(loop), limit))) <= band_mod.THIN_TURN_DEG + 0.05
+    # a straight run is still thinned to the spacing
+    line = np.stack([np.linspace(0.0, 1.0, 101), np.zeros(101)], -1)
+    square = np.concatenate([line, [[1.0, 1.0], [0.0, 1.0]]])
+    assert len(band_mod.thin_polygon(square, np.full(len(square), 0.1), np.full(len(square), limit))) <= 13
+
+
+@pytest.mark.slow  # two dynamic-spline sectors of the pancake, about 20 s
+def test_dynamic_spline_sector_converges_on_one_refinement():
+    """Issue 24 item 7 on the pancake's dynamic spline (pancake_30): its root stress per N at every loaded contact
+    moves under 3 % on one refinement. Its fillet runs past the root zone, where the outline is thinned at half
+    the mesh size: before thin_polygon kept the rounds there, a chord across the fillet made a kink whose
+    stress jumped 6.5 % at the refined size (and pancake_30's momentary torque 6.9 %)."""
+    from pathlib import Path
+
+    from fourarc.params.config import resolve
+    from fourarc.rating.model import FULL, layout_meshes
+
+    d = Design(resolve(Path(__file__).parents[1] / "examples" / "pancake_30.toml", {}, None))
+    mesh = layout_meshes(d)[1]
+    assert mesh.name == "dynamic"
+    c = contact.first_contacts(d, 1.0, mesh.name, mesh.motion)
+    first = int(np.argmin(c.beta))
+    mat = MATERIALS[str(d.params.structure_material)]
+    bore = contact.ring_bore(d, mesh.name, printed=True)
+    runs = [band_mod.ring_sector(d, mat.E_MPa, mat.poisson, c.ring_point[first], c.ring_normal[first], h,
+                                 face=mesh.face, bore=bore, teeth=d.params.zf,
+                                 others=(c.ring_point, c.ring_normal)).root_at
+            for h in (FULL.sector, FULL.refined().sector)]
+    assert np.all(runs[0] > 0)
+    assert np.max(np.abs(runs[1] / runs[0] - 1.0)) < 0.03
+
+
 def test_find_elements_and_probes_are_skfems(plate):
     """fe.find_elements picks the element skfem's k-d tree finder picks, and fe.probes is Basis.probes entry
     for entry; both refuse a point outside the mesh."""

@@ -132,8 +132,11 @@ def test_sinusoid_cam_rates_on_the_sinusoid():
 @pytest.mark.slow  # full FE of every example
 @pytest.mark.parametrize("config", sorted(p.name for p in (ROOT / "examples").glob("*.toml")))
 def test_every_example_converges(config):
+    """Issue 24 item 7 on every example: each figure of the convergence block (the pancake's dynamic-spline root
+    and the repeated peak torque among them) moves under 3 % on one refinement."""
     out = rate(Design(resolve(str(ROOT / "examples" / config), {})), fast=False, convergence=True)
-    assert out["mesh_convergence"]["K1"] < 0.03
+    for name, moved in out["mesh_convergence"].items():
+        assert moved is not None and moved < 0.03, name
     assert out["reduced_check"]["K_T2_rel"] < 0.10
 
 

@@ -69,6 +69,8 @@ PEAK_SPAN = 0.05
 SMOOTH_LEVELS = 2
 #: A vertex of a sector's outline turning more than this (deg) is a corner, not a polygon of a round.
 SHARP_DEG = 30.0
+#: Outside the root zone a thinned sector outline turns at most this much (deg) between kept vertices.
+THIN_TURN_DEG = 10.0
 #: Surface points per block in :func:`_surface_peaks` (a block's distance table is this many rows by all points).
 PEAK_ROWS = 32
 #: Points on a rim circle inside a sector at which its stress is read (a few microns apart).
@@ -424,8 +426,11 @@ def _sector_model(sector: shapely.Geometry, E_MPa: float, poisson: float, thickn
     outline = np.asarray(shapely.geometry.polygon.orient(sector, 1.0).exterior.coords)[:-1]
     r = np.linalg.norm(outline, axis=1)
     fine = ROOT_FINE * max_edge_mm
-    spacing = np.where((r >= zone[0]) & (r <= zone[1]), ROOT_SPACING * module, 0.5 * max_edge_mm)
-    outline = smooth_polygon(thin_polygon(outline, spacing), zone)
+    in_zone = (r >= zone[0]) & (r <= zone[1])
+    spacing = np.where(in_zone, ROOT_SPACING * module, 0.5 * max_edge_mm)
+    # outside the zone the outline is not smoothed: thinned, it keeps its rounds (THIN_TURN_DEG)
+    turn = np.where(in_zone, np.inf, math.radians(THIN_TURN_DEG))
+    outline = smooth_polygon(thin_polygon(outline, spacing, turn), zone)
     r = np.linalg.norm(outline, axis=1)
     teeth = outline[(r > teeth_from) if teeth_outside else (r < teeth_from)]
     focus = outline[(r >= zone[0]) & (r <= zone[1])]
@@ -443,20 +448,30 @@ def _turns(loop: NDArray) -> NDArray:
     return np.abs(np.arctan2(d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0], np.sum(d_in * d_out, axis=1)))
 
 
-def thin_polygon(loop: NDArray, spacing: NDArray) -> NDArray:
+def thin_polygon(loop: NDArray, spacing: NDArray, turn: NDArray | None = None) -> NDArray:
     """A closed polygon without the vertices closer than ``spacing`` (mm, per vertex) along it to the last one
     kept; corners (turning more than :data:`SHARP_DEG`) are always kept. The printed bores come as offsets
-    with vertices microns apart, each of which would pin a node (and tiny elements) on the mesh."""
+    with vertices microns apart, each of which would pin a node (and tiny elements) on the mesh.
+
+    ``turn`` (rad, per vertex; unset: no limit): a vertex is also kept where skipping it would let the
+    outline's tangent turn by more than that between two kept vertices, so that a chord never cuts across
+    a round (a fillet 0.2 mm in radius turns 30 deg in 0.1 mm: a chord over it is a kink whose size, and
+    stress, would follow the mesh size the spacing comes from)."""
     corner = _turns(loop) >= math.radians(SHARP_DEG)
+    d_in, d_out = loop - np.roll(loop, 1, axis=0), np.roll(loop, -1, axis=0) - loop
+    signed = np.arctan2(d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0], np.sum(d_in * d_out, axis=1))
+    limit = np.full(len(loop), np.inf) if turn is None else turn
     keep = np.zeros(len(loop), bool)
     keep[0] = True
-    since = 0.0
+    since = turned = 0.0
     step = np.linalg.norm(np.roll(loop, -1, axis=0) - loop, axis=1)
     for i in range(1, len(loop)):
         since += step[i - 1]
-        if corner[i] or since >= spacing[i]:
+        if corner[i] or since >= spacing[i] or abs(turned + signed[i]) > limit[i]:
             keep[i] = True
-            since = 0.0
+            since = turned = 0.0
+        else:
+            turned += signed[i]
     return loop[keep]
 
 

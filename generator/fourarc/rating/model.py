@@ -789,13 +789,15 @@ def _rate_with_model(design: Design, fast: bool, convergence: bool) -> tuple[dic
             "ratcheting_torque": _rel(finer.values["ratcheting"], rating.values["ratcheting"]),
             "secant_stiffness": _rel(*(_secant(r.drive)[0] or math.nan for r in (finer, rating))),
             "rated_torque": _rel(finer.rated, rating.rated),
+            "repeated_peak_torque": _rel(finer.values["repeated_peak"], rating.values["repeated_peak"]),
             "momentary_torque": _rel(finer.peak, rating.peak),
             "efficiency": _rel(finer.values["efficiency"], rating.values["efficiency"]),
             # per newton: sharp printed root corners make these mesh-dependent (a stress singularity)
             "tooth_root_stress_flex": _rel(finer.chain.flex_sector.root_stress_per_N,
                                            rating.chain.flex_sector.root_stress_per_N),
-            "tooth_root_stress_circular": _rel(finer.chain.ring_sector.root_stress_per_N,
-                                               rating.chain.ring_sector.root_stress_per_N),
+            # every ring's (the pancake's dynamic spline too: its root sets the momentary torque of pancake_30)
+            **{f"tooth_root_stress_{c.mesh.name}": _rel(f.ring_sector.root_stress_per_N, c.ring_sector.root_stress_per_N)
+               for c, f in zip(rating.drive.chains, finer.drive.chains)},
         }
     return out, rating
 
