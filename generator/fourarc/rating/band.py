@@ -38,6 +38,7 @@ from numpy.typing import NDArray
 
 from ..geometry import outlines
 from ..geometry.design import Design
+from ..geometry.plane import sorted_union
 from .contact import Contacts
 from .fe import Elastic, Grading, mesh_polygons, normal_penalty, patch_operator, probes, solve_columns, splu
 
@@ -442,10 +443,15 @@ def _sector_model(sector: shapely.Geometry, E_MPa: float, poisson: float, thickn
     return Elastic(mesh_polygons([outline], [], max_edge_mm, grading), E_MPa, poisson, thickness)
 
 
+def _signed_turns(loop: NDArray) -> NDArray:
+    """How far (rad, counter-clockwise positive) a closed polygon turns at each vertex."""
+    d_in, d_out = loop - np.roll(loop, 1, axis=0), np.roll(loop, -1, axis=0) - loop
+    return np.arctan2(d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0], np.sum(d_in * d_out, axis=1))
+
+
 def _turns(loop: NDArray) -> NDArray:
     """How far (rad) a closed polygon turns at each vertex."""
-    d_in, d_out = loop - np.roll(loop, 1, axis=0), np.roll(loop, -1, axis=0) - loop
-    return np.abs(np.arctan2(d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0], np.sum(d_in * d_out, axis=1)))
+    return np.abs(_signed_turns(loop))
 
 
 def thin_polygon(loop: NDArray, spacing: NDArray, turn: NDArray | None = None) -> NDArray:
@@ -457,9 +463,8 @@ def thin_polygon(loop: NDArray, spacing: NDArray, turn: NDArray | None = None) -
     outline's tangent turn by more than that between two kept vertices, so that a chord never cuts across
     a round (a fillet 0.2 mm in radius turns 30 deg in 0.1 mm: a chord over it is a kink whose size, and
     stress, would follow the mesh size the spacing comes from)."""
-    corner = _turns(loop) >= math.radians(SHARP_DEG)
-    d_in, d_out = loop - np.roll(loop, 1, axis=0), np.roll(loop, -1, axis=0) - loop
-    signed = np.arctan2(d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0], np.sum(d_in * d_out, axis=1))
+    signed = _signed_turns(loop)
+    corner = np.abs(signed) >= math.radians(SHARP_DEG)
     limit = np.full(len(loop), np.inf) if turn is None else turn
     keep = np.zeros(len(loop), bool)
     keep[0] = True
@@ -536,7 +541,7 @@ def _load_patch(design: Design, model: Elastic, K: sp.spmatrix, point: NDArray, 
         picks[:, j] = away & in_root if np.any(away & in_root) else away & in_tooth & clear
     rim_points, readers = _rim_samples(model, rim_circles, cuts, CUT_MARGIN * m)
     # the stress only where it is read: the picked surface nodes and the rim's
-    read = np.union1d(model.boundary_nodes[picks.any(axis=1)], _rim_nodes(readers))
+    read = sorted_union(model.boundary_nodes[picks.any(axis=1)], _rim_nodes(readers))
     vm, principal = model.nodal_stresses(U, read)
     rim_values = _rim_values(vm, readers)
     rim = np.zeros(len(targets))
@@ -621,9 +626,8 @@ def _rim_samples(model: Elastic, circles: tuple[float, ...], cuts: tuple[float, 
 
 
 def _rim_nodes(readers: list[NDArray | sp.coo_matrix]) -> NDArray:
-    """The nodes whose field values the ``readers`` of :func:`_rim_samples` read."""
-    return np.unique(np.concatenate([np.zeros(0, int)] + [r if isinstance(r, np.ndarray) else r.col
-                                                         for r in readers]))
+    """The nodes whose field values the ``readers`` of :func:`_rim_samples` read (repeats left in)."""
+    return np.concatenate([np.zeros(0, int)] + [r if isinstance(r, np.ndarray) else r.col for r in readers])
 
 
 def _rim_values(field: NDArray, readers: list[NDArray | sp.coo_matrix]) -> NDArray:
