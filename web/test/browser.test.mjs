@@ -42,9 +42,18 @@ function inTurn(render) {
   nativeQueue = volume.catch(() => null);
   return volume;
 }
-const NATIVE = skip ? {} : Object.fromEntries(CASES.map(([preset, part]) =>
-  [`${preset}/${part}`, inTurn(() => nativeVolume(preset, part))]));
-for (const volume of Object.values(NATIVE)) volume.catch(() => null);  // awaited (and reported) by its test
+// (in bench mode each starts only when its test asks, after the page's render: the page's timings are then
+// taken with nothing else running; beside it, a native render stretched the conjugate ring's 6 s to 11)
+const NATIVE = {};
+function nativeOf(preset, part) {
+  const key = `${preset}/${part}`;
+  if (!NATIVE[key]) {
+    NATIVE[key] = inTurn(() => nativeVolume(preset, part));
+    NATIVE[key].catch(() => null);  // awaited (and reported) by its test
+  }
+  return NATIVE[key];
+}
+if (!skip && !BENCH) for (const [preset, part] of CASES) nativeOf(preset, part);
 
 before(async () => {
   if (skip) return;
@@ -91,7 +100,7 @@ for (const [preset, part] of CASES) {
       const tris = stlTriangles(new Uint8Array(stl));
       assert.ok(stlClosed(tris), `${preset}/${part}: the STL is not closed`);
       const volume = stlVolume(tris);
-      const native = await NATIVE[`${preset}/${part}`];
+      const native = await nativeOf(preset, part);
       if (native === null) return void console.log(`# ${preset}/${part}: no native OpenSCAD to compare`);
       const rel = (volume - native) / native;
       console.log(`# ${preset}/${part}: web ${volume.toFixed(2)} native ${native.toFixed(2)} mm3 (${rel.toExponential(1)}), ${seconds.toFixed(1)} s`);
