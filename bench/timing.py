@@ -11,11 +11,31 @@ from pathlib import Path
 from fourarc.render import openscad_command
 
 
+#: The reference workload :func:`machine_line` times: this many additions in a pure-Python loop.
+REFERENCE_STEPS = 1_000_000
+
+
+def reference_ms(repeats: int = 3) -> float:
+    """CPU milliseconds of :data:`REFERENCE_STEPS` pure-Python additions, best of ``repeats``: how fast the
+    machine runs at that moment. On the shared machine it moved by up to 2x within minutes with nothing
+    else running (docs/engineering-speed.md, 2026-12-22), which the load average does not show."""
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.process_time()
+        total = 0
+        for i in range(REFERENCE_STEPS):
+            total += i
+        best = min(best, time.process_time() - start)
+    return 1000.0 * best
+
+
 def machine_line() -> str:
-    """The date (UTC), the load average and the cores: the conditions of every figure printed after it."""
+    """The date (UTC), the load average, the cores and the reference loop's time: the conditions of every
+    figure printed after it."""
     load = " ".join(f"{x:.2f}" for x in os.getloadavg())
     return (f"date {time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime())}; load average {load} "
-            f"(1, 5, 15 min) on {os.cpu_count()} cores")
+            f"(1, 5, 15 min) on {os.cpu_count()} cores; reference loop {reference_ms():.0f} ms CPU "
+            f"({REFERENCE_STEPS:,} Python additions, best of 3)")
 
 
 def timed_render(args: list[str], out: Path, timeout: float = 600.0) -> tuple[float, float, int]:
